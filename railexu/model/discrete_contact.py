@@ -12,6 +12,7 @@ from exudyn.itemInterface import ObjectGenericODE2, SensorUserFunction
 
 from railexu.model.discrete_rail import RailLayout, RailMesh
 from railexu.model.joints import ForceLaw, WheelAttachment
+from railexu.model.rail_elements import deflection_shapes
 
 esym = exu.symbolic
 
@@ -82,9 +83,7 @@ class ContactHub:
         s = x / h
         e = np.clip(np.floor(s).astype(np.int64), 0, self.mesh.elements - 1)
         xi = s - e
-        x2, x3 = xi * xi, xi * xi * xi
-        shape = np.stack([1.0 - 3.0 * x2 + 2.0 * x3, h * (xi - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3,
-                          h * (x3 - x2)], axis=1)
+        shape = deflection_shapes(xi, h, self.mesh.shear_parameter).T
         le, le1 = self.local[e], self.local[e + 1]
         dofs = np.stack([le, le + 1, le1, le1 + 1], axis=1)
         return dofs, shape
@@ -97,6 +96,8 @@ class ContactHub:
         # plain Python on floats: for a handful of wheels several times faster than numpy on tiny arrays
         f = np.zeros(self.size)
         local, h, last = self._local_list, self.mesh.element_length, self.mesh.elements - 1
+        phi = self.mesh.shear_parameter          # 0: Hermite cubics (Euler); Timoshenko element's shapes
+        scale, half = 1.0 / (1.0 + phi), 0.5 * phi
         for x0, speed, yc, law, x_min, x_max, label in self._fast:
             x = x0 + speed * t
             if x < x_min - 1e-9 or x > x_max + 1e-9:
@@ -107,7 +108,10 @@ class ContactHub:
             xi = s - e
             x2 = xi * xi
             x3 = x2 * xi
-            n1, n2, n3, n4 = 1.0 - 3.0 * x2 + 2.0 * x3, h * (xi - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3, h * (x3 - x2)
+            n3 = -(2.0 * x3 - 3.0 * x2 - phi * xi) * scale
+            n1 = 1.0 - n3
+            n2 = h * (x3 - (2.0 + half) * x2 + (1.0 + half) * xi) * scale
+            n4 = h * (x3 - (1.0 - half) * x2 - half * xi) * scale
             a, b = local[e], local[e + 1]
             u = n1 * q[a] + n2 * q[a + 1] + n3 * q[b] + n4 * q[b + 1] - q[yc]
             force = law(u, t)
@@ -149,11 +153,9 @@ class ContactHub:
                 s = (x0 + speed * t) / h
                 e = min(max(int(s), 0), last)
                 xi = s - e
-                x2 = xi * xi
-                x3 = x2 * xi
+                n1, n2, n3, n4 = deflection_shapes(xi, h, self.mesh.shear_parameter)
                 a, b = local[e], local[e + 1]
-                u = ((1.0 - 3.0 * x2 + 2.0 * x3) * q[ltg[a]] + h * (xi - 2.0 * x2 + x3) * q[ltg[a + 1]]
-                     + (3.0 * x2 - 2.0 * x3) * q[ltg[b]] + h * (x3 - x2) * q[ltg[b + 1]] - q[ltg[yc]])
+                u = (n1 * q[ltg[a]] + n2 * q[ltg[a + 1]] + n3 * q[ltg[b]] + n4 * q[ltg[b + 1]] - q[ltg[yc]])
                 approach.append(u)
                 force.append(law(u, t))
             self._sensor_values = (approach, force)

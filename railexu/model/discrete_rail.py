@@ -1,6 +1,7 @@
 """The finite-element matrices of the discretely supported rail and where its DOFs live (numpy/scipy, no Exudyn).
 
-The rail (Euler-Bernoulli) is meshed with two-node Hermite-cubic beam elements of length
+The rail (Euler-Bernoulli, or Timoshenko: ``track.beam``, elements in
+:mod:`railexu.model.rail_elements`) is meshed with two-node beam elements of length
 ``h = d / elements_per_span`` from x = 0 to x = sleepers*d; node i at x = i h carries the
 deflection w (m, upward) and the slope theta (rad), global DOFs ``2 i`` and ``2 i + 1``. The
 sleepers sit on the nodes at x = (n + 1/2) d. The matrices are the textbook consistent element
@@ -10,6 +11,10 @@ matrices (e.g. Przemieniecki, *Theory of Matrix Structural Analysis*, 1968)::
     M_e = m h/420 [[156, 22h, 54, -13h], [22h, 4h^2, 13h, -3h^2], [54, 13h, 156, -22h], [-13h, -3h^2, -22h, 4h^2]]
 
 and the rail damping is stiffness proportional, ``D = beta K`` (see :mod:`railexu.track.discrete`).
+A Timoshenko rail uses the interdependent-interpolation element of
+:mod:`railexu.model.rail_elements` (the same DOFs; theta is then the cross-section rotation) and its
+deflection shape functions (:func:`hermite` with the mesh's ``shear_parameter``) for point loads,
+the moving contacts and the deflection between nodes.
 """
 from __future__ import annotations
 
@@ -18,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from railexu.model.rail_elements import deflection_shapes, element_matrices, shear_parameter
 from railexu.track.discrete import DiscreteTrack
 
 
@@ -33,11 +39,14 @@ class RailMesh:
         Number of beam nodes (elements + 1).
     sleeper_nodes : ndarray
         Beam node index under each sleeper.
+    shear_parameter : float
+        Phi = 12 EI / (kappa G A h^2) of the elements (0: Euler-Bernoulli), 1.
     """
 
     element_length: float
     nodes: int
     sleeper_nodes: np.ndarray
+    shear_parameter: float = 0.0
 
     @property
     def elements(self) -> int:
@@ -59,18 +68,19 @@ def rail_mesh(track: DiscreteTrack) -> RailMesh:
     ne = int(track.elements_per_span)
     if ne < 2 or ne % 2:
         raise ValueError(f"elements_per_span must be an even integer >= 2, not {track.elements_per_span!r}")
-    if track.beam != "euler":
-        raise ValueError("the discrete Exudyn track has an Euler-Bernoulli rail only (beam = 'euler'); "
-                         "railexu.track.discrete.periodic_receptance has both")
     h = track.sleeper_spacing / ne
     return RailMesh(element_length=h, nodes=track.sleepers * ne + 1,
-                    sleeper_nodes=np.arange(track.sleepers) * ne + ne // 2)
+                    sleeper_nodes=np.arange(track.sleepers) * ne + ne // 2,
+                    shear_parameter=shear_parameter(track, h))
 
 
-def hermite(xi: float, h: float) -> np.ndarray:
-    """Hermite-cubic shape functions of the element DOFs (w0, theta0, w1, theta1) at xi in [0, 1]."""
-    x2, x3 = xi * xi, xi * xi * xi
-    return np.array([1.0 - 3.0 * x2 + 2.0 * x3, h * (xi - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3, h * (x3 - x2)])
+def hermite(xi: float, h: float, phi: float = 0.0) -> np.ndarray:
+    """Deflection shape functions of the element DOFs (w0, theta0, w1, theta1) at xi in [0, 1].
+
+    Hermite cubics for ``phi = 0`` (Euler); the Timoshenko element's for its shear parameter
+    ``phi`` (:func:`railexu.model.rail_elements.deflection_shapes`).
+    """
+    return deflection_shapes(xi, h, phi)
 
 
 def rail_matrices(track: DiscreteTrack, mesh: RailMesh | None = None):
@@ -84,11 +94,8 @@ def rail_matrices(track: DiscreteTrack, mesh: RailMesh | None = None):
         Consistent nodal load of the rail's own weight per unit g (N per m/s^2), downward negative.
     """
     mesh = mesh or rail_mesh(track)
-    h, ei, m = mesh.element_length, track.rail_bending_stiffness, track.rail_mass_per_length
-    ke = ei / h**3 * np.array([[12, 6 * h, -12, 6 * h], [6 * h, 4 * h * h, -6 * h, 2 * h * h],
-                               [-12, -6 * h, 12, -6 * h], [6 * h, 2 * h * h, -6 * h, 4 * h * h]])
-    me = m * h / 420.0 * np.array([[156, 22 * h, 54, -13 * h], [22 * h, 4 * h * h, 13 * h, -3 * h * h],
-                                   [54, 13 * h, 156, -22 * h], [-13 * h, -3 * h * h, -22 * h, 4 * h * h]])
+    h, m = mesh.element_length, track.rail_mass_per_length
+    ke, me = element_matrices(track, h)
     ne = mesh.elements
     dofs = 2 * np.arange(ne)[:, None] + np.arange(4)[None, :]
     rows = np.repeat(dofs, 4, axis=1).ravel()
@@ -140,7 +147,7 @@ def point_load_vector(track: DiscreteTrack, positions, forces, mesh: RailMesh | 
     f = np.zeros(2 * mesh.nodes)
     for x, force in zip(np.atleast_1d(positions), np.atleast_1d(forces)):
         e, xi = mesh.element_at(float(x))
-        f[2 * e:2 * e + 4] -= force * hermite(xi, mesh.element_length)
+        f[2 * e:2 * e + 4] -= force * hermite(xi, mesh.element_length, mesh.shear_parameter)
     return f
 
 
@@ -150,7 +157,7 @@ def rail_displacement(track: DiscreteTrack, rail_dofs: np.ndarray, x, mesh: Rail
     out = []
     for xx in np.atleast_1d(x):
         e, xi = mesh.element_at(float(xx))
-        out.append(hermite(xi, mesh.element_length) @ rail_dofs[2 * e:2 * e + 4])
+        out.append(hermite(xi, mesh.element_length, mesh.shear_parameter) @ rail_dofs[2 * e:2 * e + 4])
     return np.array(out)
 
 

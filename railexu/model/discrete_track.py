@@ -268,7 +268,7 @@ def add_discrete_track(mbs, track: DiscreteTrack, *, ground_marker: int, gravity
     hub = ContactHub(mesh, layout)
     for w in wheels:
         e, xi = mesh.element_at(w.position)
-        static_w = float(hermite(xi, h) @ static[2 * e:2 * e + 4])
+        static_w = float(hermite(xi, h, mesh.shear_parameter) @ static[2 * e:2 * e + 4])
         contact_points.append(DiscreteContactPoint(hub=hub, position=w.position, speed=speed, travel=travel,
                                                    static_rail_displacement=static_w))
     receiver_block = blocks[int(block_of_node[receiver_node])]
