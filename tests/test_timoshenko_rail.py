@@ -13,8 +13,8 @@ from railexu.track.discrete import periodic_receptance, pinned_pinned_frequency,
 from tests.discrete_support import ballasted
 from tests.test_discrete_track import built_track, db, peak
 
-# UIC60 as in Rolland's database (validation/case_discrete_rolland.py): kappa = 0.393, G = 80.769 GPa,
-# A = 76.70 cm^2, I = 3.037e-5 m^4, rho = 7860 kg/m^3
+# a UIC60-like rail (recalled values): kappa = 0.393, G = 80.769 GPa, A = 76.70 cm^2, I = 3.037e-5 m^4,
+# rho = 7860 kg/m^3
 SHEAR = 0.393 * 80.769e9 * 76.70e-4          # kappa G A, N
 ROTARY = 7860.0 * 3.037e-5                   # rho I, kg m
 

@@ -3,16 +3,30 @@
 Peer data: ``../shared/peer-data/contact_rolland/rolland_data_analytical_methods.csv``, column
 ``TSDiscr2LSupp``: |point mobility| (m/(N s)) over a sleeper of a Timoshenko UIC60 rail on 241
 discrete two-layer supports at 0.6 m, 20-3000 Hz (Rolland's own test set-up, its test file
-``tests/test_analytical_methods.py`` at the commit in ``rolland_commit.txt``): pad 300 MN/m with
-loss factor 0.25, sleeper 162 kg, ballast 50 MN/m with loss factor 1.0, all hysteretic; rail from
-Rolland's database: E = 210 GPa, G = 80.769 GPa, I = 3.037e-5 m^4, A = 76.70 cm^2, shear
-coefficient 0.393 (vertical), 60.2 kg/m, rho = 7860 kg/m^3, loss factor 0.02.
+``tests/test_analytical_methods.py`` at the commit in ``rolland_commit.txt``, read): force on the
+middle support (x = 72 m of 0..144 m), pad 300 MN/m with loss factor 0.25, sleeper 162 kg, ballast
+50 MN/m with loss factor 1.0, all hysteretic.
 
-Railexu's side: :func:`railexu.track.discrete.periodic_receptance` with ``beam = "timoshenko"``
-and ``hysteretic=True`` (Rolland's damping model), infinite track (Rolland's 241 supports are
-72 m each side: the ends do not matter with these losses). The Exudyn model itself has an Euler
-rail, so this case checks the independent reference the Exudyn model is tested against, and the
-Timoshenko path of it. ``run`` returns the checks for ``railexu validate``; ``main`` prints the comparison.
+The rail. The curve is reproduced to 5e-6 dB over the whole band by E = 210 GPa, G = 81 GPa,
+kappa = 0.4, I = 3038.3 cm^4, A = 76.70 cm^2, rho = 7850 kg/m^3, 60.2 kg/m and **no rail loss**.
+G, I, A, rho and the mass are those of the Rolland rail database file read
+(alex-nehls/rolland ``rolland/database/rail/db_rail.py``, another commit than the data's); that
+file has ``etar = 0.01`` and ``kap = 0.0``, so the loss factor and kappa are what the curve
+itself says, not read. Earlier versions of this case used kappa = 0.393, G = 80.769 GPa,
+I = 3.037e-5 m^4, rho = 7860 kg/m^3 and a rail loss of 0.02 (recalled): 0.11 dB below 900 Hz but
+up to 23.6 dB off in narrow bands at the over-sleeper antiresonances of the first and second
+pinned-pinned resonances (1.10 and 2.87 kHz). Those dips of a lossless rail are deep and sharp,
+and a rail loss factor of 0.02 fills them (6.6e-7 against 2.9e-7 m/(N s) at 1.1 kHz); kappa 0.393
+against 0.4 shifts the second one by 20 Hz. The 241 supports matter too: with a lossless rail the
+waves of the pass bands reach the ends of the supported stretch, and the infinitely periodic track
+(800 supports) is up to 3.1 dB off the 241-support one at 2.86 kHz (0.47 dB below 2.7 kHz).
+
+Railexu's side: :func:`railexu.track.discrete.periodic_receptance` with ``beam = "timoshenko"``,
+``hysteretic=True`` (Rolland's damping model) and 120 supports each side of the force (the peer's
+241). It is the independent reference the Exudyn model is tested against
+(``tests/test_timoshenko_rail.py``: the Exudyn Timoshenko model within 0.2 dB of it to 3 kHz), so
+this case validates that reference. ``run`` returns the checks for ``railexu validate``; ``main``
+prints the comparison, and what the earlier parameters gave.
 
 Run from the repository root: ``python -m validation.case_discrete_rolland``.
 """
@@ -32,24 +46,31 @@ if not PEER.exists():
     PEER = Path("/work/shared/peer-data/contact_rolland/rolland_data_analytical_methods.csv")
 
 
-def rolland_track(beam: str = "timoshenko") -> DiscreteTrack:
-    e, g, inertia, area, kappa, rho = 210e9, 80.769e9, 3.037e-5, 76.70e-4, 0.393, 7860.0
+def rolland_track(beam: str = "timoshenko", *, earlier: bool = False) -> DiscreteTrack:
+    """Rolland's track; ``earlier``: the rail parameters this case used before (see the docstring)."""
+    if earlier:
+        e, g, inertia, area, kappa, rho, loss = 210e9, 80.769e9, 3.037e-5, 76.70e-4, 0.393, 7860.0, 0.02
+    else:
+        e, g, inertia, area, kappa, rho, loss = 210e9, 81e9, 3038.3e-8, 76.70e-4, 0.4, 7850.0, 0.0
     return DiscreteTrack(beam=beam, rail_bending_stiffness=e * inertia, rail_mass_per_length=60.2,
-                         rail_loss_factor=0.02, rail_shear_stiffness=kappa * g * area,
+                         rail_loss_factor=loss, rail_shear_stiffness=kappa * g * area,
                          rail_rotary_inertia=rho * inertia, pad_stiffness=300e6, pad_loss_factor=0.25,
                          sleeper_mass=162.0, sleeper_spacing=0.6, ballast_stiffness=50e6,
                          ballast_loss_factor=1.0, sleepers=241)
 
 
-FAST = False      # 1500 frequencies, a Toeplitz solve each: ~10 s
+#: supports each side of the force: the peer's 241
+SUPPORTS = 120
+
+FAST = False      # 1500 frequencies, a Toeplitz solve each: ~5 s
 SOURCE = "Rolland TSDiscr2LSupp (peer data, contact_rolland/rolland_data_analytical_methods.csv)"
 
 
-def comparison(beam: str):
+def comparison(beam: str, earlier: bool = False, supports: int = SUPPORTS):
     data = np.genfromtxt(PEER, delimiter=",", names=True)
     frequency = data["Frequency"]
-    track = rolland_track(beam)
-    alpha = periodic_receptance(track, frequency, 0.0, hysteretic=True)
+    track = rolland_track(beam, earlier=earlier)
+    alpha = periodic_receptance(track, frequency, 0.0, hysteretic=True, supports=supports)
     diff = 20 * np.log10(np.abs(2 * math.pi * frequency * alpha) / data["TSDiscr2LSupp"])
     return frequency, diff, track
 
@@ -61,15 +82,14 @@ def run(out_dir: Path) -> list[Check]:
     frequency, diff, _ = comparison("timoshenko")
     below = frequency <= 900.0
     return [
-        Check(case="discrete Timoshenko track, |point mobility| over a sleeper, 20-900 Hz",
-              reference=SOURCE, expected=0.0, computed=float(np.abs(diff[below]).max()), tolerance=0.5,
+        Check(case="discrete Timoshenko track, |point mobility| over a sleeper, 20-3000 Hz",
+              reference=SOURCE, expected=0.0, computed=float(np.abs(diff).max()), tolerance=0.01,
               unit="dB", relative=False,
-              note="same track and hysteretic damping; below the pinned-pinned region"),
-        Check(case="same, share of 20-3000 Hz within 0.5 dB",
-              reference=SOURCE, expected=1.0, computed=float(np.mean(np.abs(diff) <= 0.5)), tolerance=0.2,
-              unit="1", relative=False,
-              note="off only in narrow bands at the first and second pinned-pinned resonances (1.0-1.1 kHz, "
-                   "2.8-2.9 kHz), where the peer's finite 241-support track and damping details matter"),
+              note="same method (free-rail Green's function and support reactions), track and hysteretic "
+                   "damping; the rail as the curve says (no rail loss, kappa 0.4): 5e-6 dB measured"),
+        Check(case="same, 20-900 Hz", reference=SOURCE, expected=0.0,
+              computed=float(np.abs(diff[below]).max()), tolerance=0.01, unit="dB", relative=False,
+              note="below the pinned-pinned region"),
     ]
 
 
@@ -77,25 +97,16 @@ def main() -> None:
     if not PEER.exists():
         print(f"peer data not found ({PEER}): nothing to compare")
         return
-    data = np.genfromtxt(PEER, delimiter=",", names=True)
-    frequency = data["Frequency"]
-    peer = data["TSDiscr2LSupp"]
-    for beam in ("timoshenko", "euler"):
-        track = rolland_track(beam)
-        alpha = periodic_receptance(track, frequency, 0.0, hysteretic=True)
-        ours = np.abs(2 * math.pi * frequency * alpha)
-        diff = 20 * np.log10(ours / peer)
+    for label, beam, earlier, supports in [("Timoshenko, 241 supports", "timoshenko", False, SUPPORTS),
+                                           ("Timoshenko, infinite track", "timoshenko", False, 400),
+                                           ("earlier rail (loss 0.02, kappa 0.393)", "timoshenko", True, SUPPORTS),
+                                           ("Euler rail", "euler", False, SUPPORTS)]:
+        frequency, diff, track = comparison(beam, earlier, supports)
         worst = int(np.argmax(np.abs(diff)))
-        below = frequency <= 500
-        off = frequency[np.abs(diff) > 0.5]
-        print(f"{beam:10s}: max |difference| {np.abs(diff).max():.2f} dB at {frequency[worst]:.0f} Hz; "
-              f"below 500 Hz {np.abs(diff[below]).max():.2f} dB; {100 * len(off) / len(frequency):.1f} % of the "
-              f"frequencies off by > 0.5 dB ({', '.join(f'{f:.0f}' for f in off[:12])}{' ...' if len(off) > 12 else ''} Hz); "
-              f"pinned-pinned {pinned_pinned_frequency(track):.0f} Hz")
-    print("Rolland's Timoshenko track over a sleeper against railexu's periodic solution: a fraction of a dB "
-          "except in narrow bands at the first and second pinned-pinned resonances, where the response is a "
-          "sharp peak/dip set by the rail damping alone and the peer's finite track (241 supports) and damping "
-          "details (loss on E and G here) matter; the Euler rail misses the pinned-pinned region.")
+        off = np.mean(np.abs(diff) > 0.5)
+        print(f"{label:40s}: max |difference| {np.abs(diff).max():.2g} dB at {frequency[worst]:.0f} Hz; "
+              f"below 900 Hz {np.abs(diff[frequency <= 900]).max():.2g} dB; {100 * off:.1f} % of the "
+              f"frequencies off by > 0.5 dB; free-rail pinned-pinned {pinned_pinned_frequency(track):.0f} Hz")
 
 
 if __name__ == "__main__":
