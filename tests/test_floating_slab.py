@@ -152,6 +152,28 @@ def test_static_load_goes_to_the_ground_whole():
     assert total == pytest.approx(expected, rel=1e-9)
 
 
+def test_whole_force_into_the_ground_is_the_mass_spring_mass_transmissibility():
+    track, slab = ballasted(), concrete_slab(bearing_loss_factor=0.2, slab_loss_factor=0.02)
+    frequency = np.geomspace(2.0, 200.0, 40)
+    total = slab_periodic_response(track, slab, frequency, 0.0, hysteretic=True).total_ground_force
+    omega = 2 * math.pi * frequency
+    kf = slab.bearing_dynamic_stiffness(track, omega, hysteretic=True)
+    kp = track.pad_stiffness * (1 + 0.25j) / track.sleeper_spacing
+    mr, ms = track.rail_mass_per_length, slab.slab_mass_per_length
+    # rail on the pads smeared per metre, on the slab on the bearing: the k = 0 wave of the track; the
+    # discrete pads bend the rail between seats (measured 6e-4 relative to 200 Hz)
+    two_mass = kf * kp / ((kp - mr * omega**2) * (kp + kf - ms * omega**2) - kp**2)
+    assert np.max(np.abs(total / two_mass - 1.0)) < 2e-3
+    # its peak: at f0 (rail included) and sqrt(1 + eta^2)/eta high (hysteretic bearing, stiff pads)
+    f0 = slab_resonance_frequency(slab, mr)
+    at_f0 = slab_periodic_response(track, slab, [f0], 0.0, hysteretic=True).total_ground_force[0]
+    assert abs(at_f0) == pytest.approx(math.sqrt(1 + 0.2**2) / 0.2, rel=0.01)
+    # the classical insertion loss (whole forces): 0 dB at 0.5 Hz, -14 dB at f0
+    loss = insertion_loss(track, slab, [0.5, f0], hysteretic=True, total=True)
+    assert abs(loss[0]) < 0.05
+    assert loss[1] == pytest.approx(-20 * np.log10(math.sqrt(1 + 0.2**2) / 0.2), abs=0.2)
+
+
 def test_insertion_loss_is_negative_at_the_slab_resonance_and_large_above():
     track, slab = ballasted(), concrete_slab(bearing_loss_factor=0.2, slab_loss_factor=0.02)
     frequency = np.geomspace(4.0, 250.0, 120)

@@ -20,7 +20,8 @@ reference README's Manchester wheel), for three supports of the same rail and pa
 3. a floating slab (half of a 3 m x 0.35 m concrete slab, E = 36 GPa: 1.93e8 N m^2 and 1312 kg/m
    per rail, on a bearing of 5 MN/m^2 with loss 0.2: f0 = 9.8 Hz),
 
-and the insertion losses of 2 and 3 against 1. All hysteretic losses (``k (1 + i eta)``), infinite
+and the insertion losses of 2 and 3 against 1 (and of 3 for the whole force into the ground, the
+classical definition). All hysteretic losses (``k (1 + i eta)``), infinite
 periodic tracks (:mod:`railexu.track.slab`).
 
 Run from the repository root: ``python -m validation.case_floating_slab``.
@@ -40,6 +41,7 @@ from railexu.track.slab import (
     ballasted_ground_force,
     band_insertion_loss,
     contact_force_per_roughness,
+    insertion_loss,
     slab_periodic_response,
     slab_resonance_frequency,
 )
@@ -113,15 +115,18 @@ def main() -> None:
     bands = {}
     for label in ("paper slab damper", "floating slab"):
         centres, bands[label] = band_insertion_loss(frequency, 20 * np.log10(ballast / forces[label]), 4.0, 250.0)
+    whole = insertion_loss(ballasted(), floating(), frequency, hysteretic=True, total=True,
+                           unsprung_mass=UNSPRUNG_MASS, contact_stiffness=CONTACT_STIFFNESS)
+    _, bands["whole"] = band_insertion_loss(frequency, whole, 4.0, 250.0)
     print("band Hz | ground force per metre per roughness, dB re 1 N/m per m: ballasted, paper damper, "
-          "floating | insertion loss dB: paper damper, floating")
+          "floating | insertion loss dB: paper damper, floating, floating (whole force)")
     for i, c in enumerate(centres):
         lo, hi = c / 10**0.05, c * 10**0.05
         inside = (frequency >= lo) & (frequency < hi)
         levels = [10 * np.log10(np.mean(forces[k][inside] ** 2)) for k in ("ballasted", "paper slab damper",
                                                                            "floating slab")]
         print(f"{c:7.1f} | {levels[0]:7.1f} {levels[1]:7.1f} {levels[2]:7.1f} | "
-              f"{bands['paper slab damper'][i]:6.1f} {bands['floating slab'][i]:6.1f}")
+              f"{bands['paper slab damper'][i]:6.1f} {bands['floating slab'][i]:6.1f} {bands['whole'][i]:6.1f}")
 
 
 if __name__ == "__main__":

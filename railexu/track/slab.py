@@ -163,12 +163,17 @@ class SlabResponse:
         Slab displacement at the same positions per unit force, m/N.
     ground_force_per_length : ndarray
         Force per metre the bearing puts into the ground at those positions, per unit force, 1/m.
+    total_ground_force : ndarray
+        The whole force into the ground (integral of the above over x), per unit force, 1, shape
+        (frequency,): ``k_f sum_n P_n / (k_f - m_s omega^2)``, the slab Green's function integrating
+        to ``1 / (k_f - m_s omega^2)``.
     """
 
     frequency: np.ndarray
     rail_receptance: np.ndarray
     slab_receptance: np.ndarray
     ground_force_per_length: np.ndarray
+    total_ground_force: np.ndarray
 
 
 def slab_periodic_response(track: DiscreteTrack, slab: FloatingSlab, frequency, force_position: float = 0.0,
@@ -212,14 +217,17 @@ def slab_periodic_response(track: DiscreteTrack, slab: FloatingSlab, frequency, 
 
     rail = np.empty(frequency.shape + resp.shape, dtype=complex)
     slab_w = np.empty_like(rail)
+    pad_total = np.empty(frequency.shape, dtype=complex)
     for j in range(len(frequency)):
         column = wave(kr, ar, j, lag) + wave(ks, as_, j, lag)
         column[0] += 1.0 / kp[j]
         pad_force = solve_toeplitz((column, column), wave(kr, ar, j, xn - x_f))
         rail[j] = wave(kr, ar, j, resp - x_f) - wave(kr, ar, j, resp[:, None] - xn) @ pad_force
         slab_w[j] = wave(ks, as_, j, resp[:, None] - xn) @ pad_force
+        pad_total[j] = pad_force.sum()
+    total = kf * pad_total / (kf - slab.slab_mass_per_length * omega**2)
     return SlabResponse(frequency=frequency, rail_receptance=rail, slab_receptance=slab_w,
-                        ground_force_per_length=kf[:, None] * slab_w)
+                        ground_force_per_length=kf[:, None] * slab_w, total_ground_force=total)
 
 
 def ballasted_ground_force(track: DiscreteTrack, frequency, force_position: float = 0.0,
@@ -256,20 +264,46 @@ def contact_force_per_roughness(rail_receptance, frequency, unsprung_mass: float
     return 1.0 / (np.asarray(rail_receptance) - 1.0 / (unsprung_mass * omega**2) + 1.0 / contact_stiffness)
 
 
+def ballasted_total_ground_force(track: DiscreteTrack, frequency, *, hysteretic: bool = False,
+                                 supports: int = 400) -> np.ndarray:
+    """The whole force into the ground of the periodic ballasted track per unit rail force over a sleeper, 1.
+
+    The sum of the ballast forces ``k_b / (k_b - m_s omega^2) R_n`` over the sleepers, R_n the
+    pad force of sleeper n (``k_seat w_n``).
+    """
+    from railexu.track.discrete import seat_stiffness
+
+    frequency = np.atleast_1d(np.asarray(frequency, dtype=float))
+    omega = 2.0 * math.pi * frequency
+    xn = track.sleeper_spacing * np.arange(-supports, supports + 1)
+    w = periodic_receptance(track, frequency, 0.0, xn, hysteretic=hysteretic, supports=supports)
+    reactions = seat_stiffness(track, omega, hysteretic=hysteretic) * w.sum(axis=1)
+    if hysteretic and track.ballast_damping is None:
+        kb = track.ballast_stiffness * (1.0 + 1j * (track.ballast_loss_factor or 0.0))
+    else:
+        kb = track.ballast_stiffness + 1j * omega * track.ballast_viscous_damping
+    return kb / (kb - track.sleeper_mass * omega**2) * reactions
+
+
 def insertion_loss(track: DiscreteTrack, slab: FloatingSlab, frequency, *, receiver_offset: float = 0.0,
                    unsprung_mass: float | None = None, contact_stiffness: float | None = None,
-                   hysteretic: bool = False) -> np.ndarray:
+                   hysteretic: bool = False, total: bool = False) -> np.ndarray:
     """Insertion loss of the floating slab against the ballasted track, dB, per frequency.
 
     ``20 log10 |q_ballasted / q_slab|``, q the force per metre into the ground at ``receiver_offset``
-    (m) from the excitation over a pad/sleeper (a whole number of spacings: under a sleeper). The
+    (m) from the excitation over a pad/sleeper (a whole number of spacings: under a sleeper), or with
+    ``total`` the whole force into the ground (the classical definition: 0 dB at 0 Hz). The
     excitation is a unit force at the rail or, with ``unsprung_mass`` (kg) and
     ``contact_stiffness`` (N/m), a unit roughness under the wheel (each track its own contact force).
     """
     frequency = np.atleast_1d(np.asarray(frequency, dtype=float))
     response = slab_periodic_response(track, slab, frequency, 0.0, [0.0, receiver_offset], hysteretic=hysteretic)
-    q_slab = response.ground_force_per_length[:, 1]
-    q_ballast = ballasted_ground_force(track, frequency, 0.0, receiver_offset, hysteretic=hysteretic)
+    if total:
+        q_slab = response.total_ground_force
+        q_ballast = ballasted_total_ground_force(track, frequency, hysteretic=hysteretic)
+    else:
+        q_slab = response.ground_force_per_length[:, 1]
+        q_ballast = ballasted_ground_force(track, frequency, 0.0, receiver_offset, hysteretic=hysteretic)
     if unsprung_mass is not None:
         q_slab = q_slab * contact_force_per_roughness(response.rail_receptance[:, 0], frequency,
                                                       unsprung_mass, contact_stiffness)
