@@ -229,6 +229,30 @@ def test_ground_force_of_a_harmonically_excited_wheel_equals_the_frequency_domai
     assert spectrum.level_dB[band] == pytest.approx(20 * np.log10(abs(expected) / math.sqrt(2)), abs=0.5)
 
 
+def test_a_load_rolling_over_the_slab_sends_the_quasi_static_ground_force_line():
+    track, slab = ballasted(sleepers=60), concrete_slab()
+    load, speed = 80e3, 27.8
+    receiver = 0.5 * track.length + 0.3                 # over a pad
+    start = receiver - 6.0
+    constant = lambda u, t: esym.Real(load)
+    run = SlabRun(track, slab, [start], duration=12.0 / speed, laws=[constant], static_deflection=0.0,
+                  receiver_position=receiver, static_force=load, speed=speed, gravity=0.0)
+    run.solve(2e-4)
+    t = run.sensor("slab_displacement")[:, 0]
+    q = ground_force_per_length(track, slab, run.sensor("slab_displacement")[:, 1], run.sensor("slab_velocity")[:, 1])
+    # independent: the infinite periodic track's static line (0.01 Hz) of the force per metre under a pad
+    # for a load at distance s; V = 28 m/s is 13 % of the slab's critical speed (4 k_b EI/m^2)^(1/4) =
+    # 217 m/s: dynamic amplification ~2 %, plus the bearing's damper (c v) and the start from rest
+    offsets = np.linspace(-6.0, 6.0, 49)
+    line = np.array([slab_periodic_response(track, slab, [0.01], s, [0.0]).ground_force_per_length[0, 0].real
+                     for s in offsets]) * load
+    expected = np.interp(start + speed * t - receiver, offsets, line)
+    settled = t > 0.05
+    # measured: 2.1 % of the peak over the passage, the peak 0.9 % above the static line's
+    assert np.max(np.abs(q[settled] - expected[settled])) < 0.04 * line.max()
+    assert q.max() == pytest.approx(line.max(), rel=0.03)
+
+
 def test_contact_force_per_roughness_is_the_series_of_rail_wheel_and_hertz_spring():
     # a rigid rail and no wheel inertia effect at high mass: F = k_H
     assert abs(contact_force_per_roughness(0.0, 100.0, 1e30, 1e9)) == pytest.approx(1e9, rel=1e-12)
@@ -245,7 +269,7 @@ class SlabRun(Run):
     """The discrete-support Run on a floating slab track (same wheels and solver settings)."""
 
     def __init__(self, track, slab, positions, duration, *, laws, static_deflection, receiver_position,
-                 static_force=80e3 + 907.0 * 9.81):
+                 static_force=80e3 + 907.0 * 9.81, speed=0.0, gravity=9.81):
         from exudyn.itemInterface import (
             CoordinateSpringDamper,
             LoadCoordinate,
@@ -261,9 +285,10 @@ class SlabRun(Run):
         mbs = self.mbs = self.SC.AddSystem()
         ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
         self.ground_marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
-        self.items = add_floating_slab_track(mbs, track, slab, gravity=9.81,
+        self.items = add_floating_slab_track(mbs, track, slab, gravity=gravity,
                                              wheels=[StaticWheel(p, static_force) for p in positions],
-                                             speed=0.0, travel=0.0, receiver_position=receiver_position)
+                                             speed=speed, travel=speed * duration + 0.05,
+                                             receiver_position=receiver_position)
         self.wheels, self.sensors, self.keep = [], [], []
         for i, (point, law) in enumerate(zip(self.items.contact_points, laws)):
             y0 = point.static_rail_displacement - static_deflection
