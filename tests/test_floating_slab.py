@@ -105,6 +105,19 @@ def test_floating_slab_model_matches_the_periodic_solution_on_rail_and_slab(slab
     assert np.allclose(same, model_slab_response(mbs, items, frequency[:3], mid, [mid])[0][:, 0])
 
 
+def test_a_timoshenko_rail_on_the_slab_matches_the_periodic_solution():
+    from tests.test_timoshenko_rail import timoshenko
+
+    track, slab = timoshenko(sleepers=60, elements_per_span=12), concrete_slab()
+    _sc, mbs, items = built(track, slab)
+    frequency = np.geomspace(5.0, 3000.0, 8)
+    x = items.receiver_position + 0.5 * track.sleeper_spacing
+    rail, _ = model_slab_response(mbs, items, frequency, x, [x])
+    periodic = slab_periodic_response(track, slab, frequency, 0.0).rail_receptance[:, 0]
+    # as the Timoshenko rail on ballast (12 elements per span: 0.2 dB at 3 kHz), on a 36 m model
+    assert np.max(np.abs(db(rail[:, 0], periodic))) < 0.5
+
+
 def test_a_free_slab_segment_bounces_at_the_mass_spring_resonance_and_bends_as_the_closed_form_says():
     track, slab = ballasted(sleepers=20), concrete_slab(slab_length=6.0)
     mass, stiffness, _, _ = slab_matrices(track, slab, slab_mesh(track, slab))

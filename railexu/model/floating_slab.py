@@ -22,11 +22,12 @@ Why beam elements for the slab, not slab modes
 The issue asks for a *modal* slab. The slab's modes (free-free segments on a uniform bearing) are
 cheap in themselves, but the pads couple every slab mode to the rail at every pad: a dense block of
 (modes x pads) in an otherwise banded matrix, and a continuous slab over a 70 m model needs some
-hundred modes to 300 Hz. Hermite elements of d/2 (two per pad spacing: 0.3 m against a slab
-bending wavelength above 1.5 m to 1 kHz for the slabs below) keep the whole track banded and
+hundred modes to 300 Hz. Hermite elements of d/4 (four per pad spacing: 0.15 m against a slab
+bending wavelength of 1.6 m at 1 kHz for a 0.35 m concrete slab) keep the whole track banded and
 sparse (the same EigenSparse solve as the ballasted track), put the pads and the receiver on nodes
 (plain node sensors for the transmitted force), and give segment joints for free (separate meshes).
-They cost 2 DOFs per 0.3 m: the slab adds about a third of the rail's DOFs. The bearing matrix is
+They cost 2 DOFs per 0.15 m: two thirds of an Euler rail's DOFs at 6 elements per span (the tests:
+rail and slab within 0.01 dB of the periodic solution to 3 kHz). The bearing matrix is
 exact for a uniform bearing (``M_slab * k_b / m_slab``): a free segment's rigid bounce on it is at
 exactly ``sqrt(k_b/m_s)/(2 pi)``.
 
