@@ -29,6 +29,15 @@ defaults: dict[str, object] = {
     "track.model": "two_dof",
     "track.support": "ballast",
     "track.beam": "euler",
+    "track.rail_beam": "euler",  # the discrete track's rail
+    "track.discrete_support": "ballast",  # the discrete track's support under the sleepers
+    "track.elements_per_span": 6,  # beam elements per sleeper span of the discrete track (even)
+    "track.loss_reference_frequency": 500.0,  # Hz, discrete track: a loss factor eta becomes c = eta k / (2 pi f_r)
+    "track.contact_coupling": "auto",  # discrete track: "auto", "implicit" or "predicted" contacts
+    # largest step at which "auto" predicts the contact forces (the flat impact of the global model:
+    # 5e-5 of the peak off the implicit solution at 1e-5 s, 0.8 % at 5e-5 s, 15 % at 1e-4 s)
+    "track.predicted_max_step": 2e-5,  # s
+    "track.end_clearance": 10.0,  # m, least distance of a wheel or the receiver from a discrete rail's end
     "track.shear_coefficient": 0.4,  # 1, Timoshenko shear coefficient of a rail section
     # [profile]
     "profile.contact_filter": "none",
@@ -54,6 +63,7 @@ defaults: dict[str, object] = {
     # force by 3e-8 (relative) against 1e-8, far below the 1e-5 s step's own error (~1e-4), and
     # saves ~15 % of the run time (railexu bench); 1e-4 starts to move the peak (4e-6)
     "solver.newton_relative_tolerance": 1e-5,
+    "solver.discrete_absolute_tolerance": 1e-6,  # N, Newton's absolute tolerance on a discrete track (round-off floor ~1e-7 N)
     # [bogie]
     "bogie.wheelsets": 1,
     "bogie.wheelbase": 2.5,  # m

@@ -62,7 +62,9 @@ def run_scenario(scenario: Scenario) -> RunOutcome:
         from railexu.post.hertz_comparison import winkler_hertz_metrics
 
         results["winkler"].extra.update(winkler_hertz_metrics(results["winkler"], results.get("nonlinear")))
-    if scenario.receiver is not None:
+    if scenario.receiver is not None and scenario.discrete_track is not None:
+        _discrete_receiver(outcome)
+    elif scenario.receiver is not None:
         from railexu.post.receiver import receiver_metrics, receiver_response, receiver_spectrum, track_kernel
 
         outcome.kernel = track_kernel(scenario.continuous_track)
@@ -73,6 +75,36 @@ def run_scenario(scenario: Scenario) -> RunOutcome:
             result.extra.update(receiver_metrics(velocity))
             result.extra.update(_receiver_warning(result, scenario.receiver.position))
     return outcome
+
+
+def _discrete_receiver(outcome: RunOutcome) -> None:
+    """The receiver of a discrete track: the track's own sensors of each run (no convolution), their
+    one-third-octave velocity spectrum and key numbers."""
+    from railexu.bands import band_levels
+    from railexu.defaults import defaults
+    from railexu.post.receiver import receiver_metrics
+
+    for model, result in outcome.results.items():
+        receiver = result.track_receiver
+        outcome.receiver[model] = receiver
+        step = receiver.time[1] - receiver.time[0]
+        # as the convolution's spectrum: two periodogram lines per band at the bottom, and the
+        # continuous track's kernel band (0.8 of its top) or 0.8 of the Nyquist frequency at the top
+        low = 8.7 / (receiver.time[-1] - receiver.time[0])
+        high = 0.8 * min(defaults["post.kernel_max_frequency"], 0.5 / step)
+        outcome.spectra[model] = band_levels(receiver.velocity, step, low, high, defaults["post.velocity_reference"])
+        result.extra.update(receiver_metrics(receiver))
+        result.extra.update({
+            "receiver_sleeper_position_m": receiver.sleeper_position,
+            "rms_receiver_displacement_m": float(np.sqrt(np.mean(receiver.displacement**2))),
+            "max_abs_receiver_displacement_m": float(np.max(np.abs(receiver.displacement))),
+            "rms_receiver_acceleration_m_s2": float(np.sqrt(np.mean(receiver.acceleration**2))),
+            "max_abs_receiver_acceleration_m_s2": float(np.max(np.abs(receiver.acceleration))),
+            "rms_sleeper_velocity_m_s": float(np.sqrt(np.mean(receiver.sleeper_velocity**2))),
+            "max_abs_sleeper_velocity_m_s": float(np.max(np.abs(receiver.sleeper_velocity))),
+            "receiver_source": receiver.info["source"],
+        })
+        result.extra.update(_receiver_warning(result, outcome.scenario.receiver.position))
 
 
 #: A peak contact force over this multiple of the static contact force is far outside the physics

@@ -21,7 +21,7 @@ from railexu.model import ModelItems, build_model
 from railexu.profiles import build_profile
 from railexu.profiles.bogie import add_wheel_components, build_wheel_profiles
 from railexu.profiles.signal import ProfileSignal
-from railexu.scenario import Scenario, TwoDofTrack, train_of
+from railexu.scenario import DiscreteTrack, Scenario, TwoDofTrack, train_of
 from railexu.vehicle import axle_offsets, axle_positions, first_axle_positions, static_wheel_loads
 from railexu.statics import StaticState
 from railexu.defaults import defaults
@@ -72,6 +72,42 @@ class WheelHistory:
 
 
 @dataclass(kw_only=True)
+class TrackReceiver:
+    """The rail at the receiver as the discrete track's sensors recorded it during the run.
+
+    Displacements are from the track at rest under its own weight alone (no train), upward positive.
+
+    Attributes
+    ----------
+    time : ndarray
+        s (every time step).
+    velocity, displacement, acceleration : ndarray
+        Rail velocity (m/s), displacement (m) and acceleration (m/s^2) at the receiver.
+    sleeper_velocity, sleeper_displacement : ndarray
+        Of the sleeper nearest the receiver, m/s and m.
+    receiver_position : float
+        Where the sensors are (the beam node nearest the requested position), m, scenario coordinate.
+    sleeper_position : float
+        Where that sleeper is, m, scenario coordinate.
+    """
+
+    time: np.ndarray
+    velocity: np.ndarray
+    displacement: np.ndarray
+    acceleration: np.ndarray
+    sleeper_velocity: np.ndarray
+    sleeper_displacement: np.ndarray
+    receiver_position: float
+    sleeper_position: float
+    info: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def shares(self) -> np.ndarray:
+        """Per-wheel shares: none (the wheels act together on the one rail), shape (0, n)."""
+        return np.zeros((0, len(self.time)))
+
+
+@dataclass(kw_only=True)
 class Result:
     """The outcome of one run (one contact model): arrays, the resolved inputs, and metrics.
 
@@ -85,10 +121,11 @@ class Result:
     time: np.ndarray
     wheels: list[WheelHistory]
     statics: StaticState
-    track: TwoDofTrack
+    track: TwoDofTrack | DiscreteTrack
     profiles: list[ProfileSignal]
     wall_time: float
     extra: dict[str, Any] = field(default_factory=dict)
+    track_receiver: TrackReceiver | None = None
     bodies: dict[str, np.ndarray] = field(default_factory=dict)
     body_units: dict[str, str] = field(default_factory=dict)
 
@@ -154,10 +191,13 @@ class Result:
         return {"slab_energy_J": energy, "slab_mean_power_W": energy / (self.time[-1] - self.time[0])}
 
 
-def resolve_track(scenario: Scenario) -> TwoDofTrack:
-    """The 2-DOF track the wheels run on: the scenario's own, or the fit of its continuous track."""
+def resolve_track(scenario: Scenario) -> TwoDofTrack | DiscreteTrack:
+    """The track the wheels run on: the scenario's 2-DOF track, the fit of its continuous track, or
+    its discrete track (one rail for every wheel)."""
     if scenario.track is not None:
         return scenario.track
+    if scenario.discrete_track is not None:
+        return scenario.discrete_track
     from railexu.track import fit_two_dof
 
     return fit_two_dof(scenario.continuous_track).track
@@ -208,7 +248,24 @@ def build(mbs, scenario: Scenario, contact_model: str, *, track: TwoDofTrack | N
     :func:`railexu.model.build_model` for what it adds and returns."""
     track = track or resolve_track(scenario)
     profiles = profiles or wheel_profiles(scenario, track)
+    if isinstance(track, DiscreteTrack):
+        return _build_on_discrete_track(mbs, scenario, contact_model, track, profiles)
     return build_model(mbs, scenario, profiles, contact_model=contact_model, track=track)
+
+
+def _build_on_discrete_track(mbs, scenario: Scenario, contact_model: str, track: DiscreteTrack,
+                             profiles: list[ProfileSignal]):
+    """The whole train on the one discrete rail (:func:`railexu.model.discrete_train.add_train_on_discrete_track`)."""
+    from railexu.model.discrete_train import add_train_on_discrete_track
+
+    train = train_of(scenario)
+    return add_train_on_discrete_track(
+        mbs, vehicles=train.vehicles, first_axle_positions=[float(x) for x in first_axle_positions(train)],
+        track=track, profiles=profiles, contact_model=contact_model, hertz_constant=scenario.contact.hertz_constant,
+        speed=scenario.speed, gravity=scenario.solver.gravity, duration=scenario.solver.duration,
+        receiver_position=scenario.receiver.position if scenario.receiver is not None else None,
+        wheel_radius=scenario.wheel_radius,
+        contact_coupling=track.coupling_for(scenario.solver.step, scenario.solver.scheme))
 
 
 def solver_settings(scenario: Scenario) -> "exu.SimulationSettings":
@@ -223,6 +280,12 @@ def solver_settings(scenario: Scenario) -> "exu.SimulationSettings":
     ss.timeIntegration.generalizedAlpha.spectralRadius = solver.spectral_radius
     ss.timeIntegration.reuseConstantMassMatrix = True
     ss.linearSolver.solverType = exu.LinearSolverType.EigenDense  # a handful of DOF: dense is fastest
+    if scenario.discrete_track is not None:  # a rail of beam elements: 1e3-1e4 DOF, banded
+        ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+        # the residual of a 1e3-DOF rail with 1e10 N/m element stiffnesses has a round-off floor of
+        # about 1e-7 N: a smaller absolute tolerance never converges at rest
+        ss.timeIntegration.newton.absoluteTolerance = max(ss.timeIntegration.newton.absoluteTolerance,
+                                                          defaults["solver.discrete_absolute_tolerance"])
     ss.solution.file.write = False
     ss.solution.sensors.writePeriod = solver.step
     return ss
@@ -272,7 +335,30 @@ def solve(mbs, scenario: Scenario, items: ModelItems) -> Result:
     bodies, units = _bodies(mbs, items, keep)
     return Result(scenario=scenario, contact_model=items.contact_model, time=time, wheels=wheels,
                   statics=items.wheels[0].statics, track=items.track,
-                  profiles=[w.profile for w in items.wheels], wall_time=wall, bodies=bodies, body_units=units)
+                  profiles=[w.profile for w in items.wheels], wall_time=wall, bodies=bodies, body_units=units,
+                  track_receiver=_track_receiver(mbs, scenario, items, time, keep))
+
+
+def _track_receiver(mbs, scenario: Scenario, items, time: np.ndarray, keep: np.ndarray) -> TrackReceiver | None:
+    """The discrete track's receiver sensors (None on other tracks or without a [receiver])."""
+    rail = getattr(items, "rail", None)
+    if rail is None or scenario.receiver is None:
+        return None
+
+    def column(name: str) -> np.ndarray:
+        return mbs.GetSensorStoredData(rail.sensors[name])[keep, 1]
+
+    track = items.track
+    rest = items.receiver_rest
+    return TrackReceiver(time=time, velocity=column("receiver_velocity"),
+                         displacement=column("receiver_displacement") - rest["rail"],
+                         acceleration=column("receiver_acceleration"),
+                         sleeper_velocity=column("sleeper_velocity"),
+                         sleeper_displacement=column("sleeper_displacement") - rest["sleeper"],
+                         receiver_position=round(rail.receiver_position + track.rail_start, 9),
+                         sleeper_position=round(float(track.sleeper_positions()[rail.receiver_sleeper]) + track.rail_start, 9),
+                         info={"source": "discrete track sensors (no convolution)",
+                               "requested_position_m": scenario.receiver.position})
 
 
 def _interrupt_inside(exc: BaseException) -> KeyboardInterrupt | None:
@@ -365,6 +451,11 @@ def _run_vehicles_apart(scenario: Scenario, contact_model: str, track: TwoDofTra
     """
     from railexu.model.train import add_train_on_two_dof_tracks
 
+    if isinstance(track, DiscreteTrack):  # one rail for the whole train: one system
+        mbs = exu.SystemContainer().AddSystem()
+        items = _build_on_discrete_track(mbs, scenario, contact_model, track, profiles)
+        mbs.Assemble()
+        return solve(mbs, scenario, items)
     train = train_of(scenario)
     parts, offset = [], 0
     for index, (vehicle, first) in enumerate(zip(train.vehicles, first_axle_positions(train))):

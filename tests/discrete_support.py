@@ -55,14 +55,15 @@ class Run:
 
     def __init__(self, track, positions, speed, duration, *, laws=None, static_force=80e3 + 907.0 * 9.81,
                  gravity=9.81, unsprung_mass=907.0, primary_stiffness=1.2e6, primary_damping=4e3,
-                 static_deflection=None, receiver_position=None):
+                 static_deflection=None, receiver_position=None, contact_coupling="implicit"):
         self.SC = exu.SystemContainer()
         mbs = self.mbs = self.SC.AddSystem()
         ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
         self.ground_marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
         self.items = add_discrete_track(mbs, track, ground_marker=self.ground_marker, gravity=gravity,
                                         wheels=[StaticWheel(p, static_force) for p in positions], speed=speed,
-                                        travel=speed * duration + 0.05, receiver_position=receiver_position)
+                                        travel=speed * duration + 0.05, receiver_position=receiver_position,
+                                        contact_coupling=contact_coupling)
         laws = laws or [hertz_law] * len(positions)
         delta0 = (static_force / HERTZ) ** (2.0 / 3.0) if static_deflection is None else static_deflection
         self.wheels, self.sensors, self.keep = [], [], []

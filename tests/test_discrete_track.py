@@ -22,7 +22,7 @@ from railexu.track.discrete import (
     static_deflection,
 )
 from railexu.track.receptance import receptance as continuous_receptance
-from tests.discrete_support import HERTZ, Run, ballasted
+from tests.discrete_support import HERTZ, Run, ballasted, hertz_law
 
 esym = exu.symbolic
 
@@ -218,7 +218,8 @@ def test_doubling_the_track_length_changes_the_receiver_velocity_by_less_than_1_
 # ---------------------------------------------------------------------------------------------
 # (d) two wheels on one rail: the cross receptance in the contact forces
 
-def test_two_stationary_wheels_couple_through_the_rail_as_the_frequency_domain_solution_says():
+@pytest.mark.parametrize("coupling", ["implicit", "predicted"])
+def test_two_stationary_wheels_couple_through_the_rail_as_the_frequency_domain_solution_says(coupling):
     track = ballasted(sleepers=60)
     # 800 Hz: above the pad resonance the rail carries waves between the wheels (|alpha12/alpha11| = 0.37;
     # at 300 Hz, in the stop band, it is 0.003)
@@ -232,7 +233,7 @@ def test_two_stationary_wheels_couple_through_the_rail_as_the_frequency_domain_s
     positions = [0.5 * track.length - 0.3 - 1.25, 0.5 * track.length - 0.3 + 1.25]   # 2.5 m apart
     c1 = 2.0 * math.sqrt(1.2e6 * 907.0)                                # critically damped wheel bounce
     run = Run(track, positions, speed=0.0, duration=0.12, laws=[excited, linear], static_deflection=delta0,
-              primary_damping=c1)
+              primary_damping=c1, contact_coupling=coupling)
     run.solve(2e-5)
     t = run.sensor("contact_force", 0)[:, 0]
     window = t > 0.12 - 40 / frequency
@@ -277,3 +278,27 @@ def test_a_perfect_wheel_rolling_feels_the_sleeper_passing_frequency_and_its_har
     for harmonic in (1, 2, 3):
         near = np.abs(freq - harmonic * line) < 4.0        # the bins are 3.3 Hz wide
         assert spectrum[near].max() > 10.0 * background, harmonic
+
+
+# ---------------------------------------------------------------------------------------------
+# the predicted contacts (loads set once per step) against the implicit ones
+
+def test_predicted_contacts_give_the_implicit_contact_forces_at_1e_5_s_through_loss_of_contact():
+    track = ballasted(sleepers=50)
+    # a 100 um, 0.1 m wave on the rail at 27.8 m/s (278 Hz, above the P2 resonance): the wheels
+    # leave the rail every period; 15 ms at 1e-5 s
+    amplitude, wavelength, speed = 100e-6, 0.1, 27.8
+
+    def wavy(u, t):
+        eps = esym.Real(amplitude) * esym.sin(esym.Real(2 * math.pi * speed / wavelength) * t)
+        return esym.Real(HERTZ) * esym.max(u - eps, esym.Real(0.0)) ** 1.5
+
+    forces = {}
+    for coupling in ("implicit", "predicted"):
+        run = Run(track, [12.0, 14.5], speed, duration=0.015, laws=[wavy, hertz_law], contact_coupling=coupling)
+        run.solve(1e-5)
+        forces[coupling] = np.array([run.sensor("contact_force", w)[:, 1] for w in range(2)])
+    implicit, predicted = forces["implicit"], forces["predicted"]
+    assert implicit[0].min() == 0.0                     # the loss of contact is there
+    # the predictor's error is O(dt^3) in the approach; measured 5e-5 of the peak (0.1 % allowed)
+    assert np.max(np.abs(predicted - implicit)) < 1e-3 * implicit.max()

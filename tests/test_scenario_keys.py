@@ -21,7 +21,17 @@ def _continuous_track() -> dict:
         return tomllib.load(f)["track"]
 
 
+def _discrete_track() -> dict:
+    with open(MODELS / "track_discrete.toml", "rb") as f:
+        return tomllib.load(f)["track"]
+
+
 def _two_dof(d):
+    return d
+
+
+def _discrete(d):
+    d["track"] = _discrete_track()
     return d
 
 
@@ -151,6 +161,26 @@ def cases(f: dict[str, str]) -> dict[str, tuple]:
         "ContinuousTrack.ballast_damping": _with(_continuous, "track", "ballast_damping", 1e5,
                                                  remove=["ballast_loss_factor"]),
         "ContinuousTrack.loss_transition_frequency": _with(_continuous, "track", "loss_transition_frequency", 0.0),
+        "DiscreteTrack.model": (_discrete, lambda d: {**d, "track": dict(continuous)}),
+        "DiscreteTrack.rail_bending_stiffness": _with(_discrete, "track", "rail_bending_stiffness", 6e6),
+        "DiscreteTrack.rail_mass_per_length": _with(_discrete, "track", "rail_mass_per_length", 55.0),
+        "DiscreteTrack.rail_loss_factor": _with(_discrete, "track", "rail_loss_factor", 0.03),
+        "DiscreteTrack.pad_stiffness": _with(_discrete, "track", "pad_stiffness", 3e8),
+        "DiscreteTrack.pad_loss_factor": _with(_discrete, "track", "pad_loss_factor", 0.3),
+        "DiscreteTrack.pad_damping": _with(_discrete, "track", "pad_damping", 5e4, remove=["pad_loss_factor"]),
+        "DiscreteTrack.sleeper_mass": _with(_discrete, "track", "sleeper_mass", 150.0),
+        "DiscreteTrack.sleeper_spacing": _with(_discrete, "track", "sleeper_spacing", 0.65),
+        "DiscreteTrack.ballast_stiffness": _with(_discrete, "track", "ballast_stiffness", 6e7),
+        "DiscreteTrack.ballast_loss_factor": _with(_discrete, "track", "ballast_loss_factor", 0.8),
+        "DiscreteTrack.ballast_damping": _with(_discrete, "track", "ballast_damping", 1e5,
+                                               remove=["ballast_loss_factor"]),
+        "DiscreteTrack.sleepers": _with(_discrete, "track", "sleepers", 120),
+        "DiscreteTrack.length": _with(_discrete, "track", "length", 90.0),
+        "DiscreteTrack.rail_start": _with(_discrete, "track", "rail_start", -25.0),
+        "DiscreteTrack.end_clearance": _with(_discrete, "track", "end_clearance", 12.0),
+        "DiscreteTrack.elements_per_span": _with(_discrete, "track", "elements_per_span", 4),
+        "DiscreteTrack.loss_reference_frequency": _with(_discrete, "track", "loss_reference_frequency", 300.0),
+        "DiscreteTrack.contact_coupling": _with(_discrete, "track", "contact_coupling", "implicit"),
         "Slab.damping": _with(_slab, "slab", "damping", 2e6),
         "Slab.density": _with(_ground, "slab", "density", 1800.0),
         "Slab.shear_wave_speed": _with(_ground, "slab", "shear_wave_speed", 250.0),
@@ -230,6 +260,17 @@ def cases(f: dict[str, str]) -> dict[str, tuple]:
     }
 
 
+#: Keys a section accepts whose only allowed value is today's default (the discrete track's beam and
+#: support, which the Timoshenko rail and the modal slab extend), or that are refused with it (the
+#: Timoshenko rail's own keys): each is checked to parse at that value and to refuse another, naming it.
+SINGLE_VALUE_KEYS = {
+    "DiscreteTrack.rail_beam": ("euler", "timoshenko"),
+    "DiscreteTrack.support": ("ballast", "slab"),
+    "DiscreteTrack.rail_shear_stiffness": (None, 2.49e8),
+    "DiscreteTrack.rail_rotary_inertia": (None, 0.24),
+}
+
+
 def every_key() -> list[str]:
     """``Class.key`` of every key every section accepts, as the dataclasses declare them."""
     names = []
@@ -241,10 +282,23 @@ def every_key() -> list[str]:
 
 
 def test_every_accepted_key_has_a_case_and_no_case_is_stale(tmp_path):
-    assert sorted(cases(_files(tmp_path))) == sorted(every_key())
+    assert sorted([*cases(_files(tmp_path)), *SINGLE_VALUE_KEYS]) == sorted(every_key())
 
 
-@pytest.mark.parametrize("name", every_key())
+@pytest.mark.parametrize("name", sorted(SINGLE_VALUE_KEYS))
+def test_a_key_with_one_allowed_value_parses_it_and_refuses_another_naming_the_key(name, default_data):
+    key = name.split(".")[1]
+    allowed, refused = SINGLE_VALUE_KEYS[name]
+    data = _discrete(copy.deepcopy(default_data))
+    if allowed is not None:
+        data["track"][key] = allowed
+        assert getattr(parse_scenario(copy.deepcopy(data)).discrete_track, key) == allowed
+    data["track"][key] = refused
+    with pytest.raises(ScenarioError, match=rf"^\[track\] {key} = "):
+        parse_scenario(data)
+
+
+@pytest.mark.parametrize("name", sorted(set(every_key()) - set(SINGLE_VALUE_KEYS)))
 def test_every_accepted_key_changes_the_parsed_scenario(name, tmp_path, default_data):
     base, modified = cases(_files(tmp_path))[name]
     # the measured files are in mm only for the case that says so; the rest read positions in m

@@ -65,7 +65,7 @@ def settings(duration: float) -> exu.SimulationSettings:
     return s
 
 
-def build(with_wheels: bool, travel: float):
+def build(with_wheels: bool, travel: float, coupling: str = "implicit"):
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
@@ -76,7 +76,7 @@ def build(with_wheels: bool, travel: float):
     positions = [lead + a for a in AXLES] if with_wheels else []
     items = add_discrete_track(mbs, TRACK, ground_marker=gm, gravity=9.81,
                                wheels=[StaticWheel(p, static_force) for p in positions], speed=SPEED,
-                               travel=travel + 0.05, receiver_position=receiver)
+                               travel=travel + 0.05, receiver_position=receiver, contact_coupling=coupling)
     delta0 = (static_force / HERTZ) ** (2 / 3)
     keep, sensors = [], []
     for i, point in enumerate(items.contact_points):
@@ -91,82 +91,106 @@ def build(with_wheels: bool, travel: float):
                                 unsprung_mass=907.0)
         connector, k = point.add_connector(mbs, wheel, lambda u, t: esym.Real(HERTZ) * esym.max(u, esym.Real(0.0)) ** 1.5)
         keep.append(k)
-        sensors.append(point.add_sensors(mbs, connector))
+    if positions:   # one sensor of every wheel's force, approach, rail and sleeper motion (as railexu runs)
+        sensors.append(items.contact_points[0].hub.add_wheel_sensor(mbs, items.sleeper_nodes, TRACK.sleeper_spacing))
     mbs.Assemble()
     return sc, mbs, items, sensors, keep
 
 
-def timed(hub):
-    """Wrap the hub's Python functions to accumulate their wall time, s."""
-    spent = {"force": 0.0, "jacobian": 0.0, "sensors": 0.0, "calls": 0}
-    for name, key in (("force", "force"), ("jacobian", "jacobian"), ("sensor_values", "sensors")):
-        original = getattr(hub, name)
+def timed(mbs, hub, sensor):
+    """Re-point the hub's Python functions (forces, Jacobian, pre-step, sensor) to wrappers that
+    accumulate their wall time, s."""
+    spent = {"contact": 0.0, "jacobian": 0.0, "sensors": 0.0, "calls": 0}
 
-        def wrapper(*args, _original=original, _key=key):
+    def wrap(function, key):
+        def wrapper(*args):
             start = time.perf_counter()
             try:
-                return _original(*args)
+                return function(*args)
             finally:
-                spent[_key] += time.perf_counter() - start
-                spent["calls"] += _key == "force"
-        setattr(hub, name, wrapper)
+                spent[key] += time.perf_counter() - start
+                spent["calls"] += key == "contact"
+        return wrapper
+
+    if hasattr(hub, "pre_step"):
+        hub.wrapped = wrap(hub.pre_step, "contact")
+        mbs.SetPreStepUserFunction(hub.wrapped)
+    else:
+        hub.wrapped = (wrap(hub.force, "contact"), wrap(hub.jacobian, "jacobian"))
+        mbs.SetObjectParameter(hub.item, "forceUserFunction", hub.wrapped[0])
+        mbs.SetObjectParameter(hub.item, "jacobianUserFunction", hub.wrapped[1])
+    hub.wrapped_sensor = wrap(hub._wheel_sensor_function, "sensors")
+    mbs.SetSensorParameter(sensor, "sensorUserFunction", hub.wrapped_sensor)
     return spent
+
+
+def passage(coupling: str, duration: float, scale: float) -> dict:
+    """Build, solve and export one passage (or a fraction of it); the times and the histories."""
+    from railexu.export.tables import write_csv
+
+    start = time.perf_counter()
+    sc, mbs, items, sensors, keep = build(True, 30.0, coupling)     # the whole passage's contact path, always
+    hub = items.contact_points[0].hub
+    spent = timed(mbs, hub, sensors[0])
+    mbs.Assemble()
+    build_time = time.perf_counter() - start
+    steps = int(round(duration / STEP))
+    print(f"{coupling} contacts: coach, 4 axles, {SPEED * 3.6:.0f} km/h, {TRACK.sleepers} sleepers, "
+          f"{mbs.systemData.ODE2Size()} ODE2 coordinates, {steps} steps of {STEP:g} s")
+    start = time.perf_counter()
+    mbs.SolveDynamic(settings(duration))
+    solve_time = time.perf_counter() - start
+    start = time.perf_counter()
+    wheels = mbs.GetSensorStoredData(sensors[0])
+    with tempfile.TemporaryDirectory() as folder:
+        for i in range(len(AXLES)):   # the per-wheel time histories railexu writes
+            write_csv(Path(folder) / f"wheel_{i}.csv", ["time_s", "force", "approach", "w", "v", "ws", "vs"],
+                      [wheels[:, 0]] + [wheels[:, 1 + 6 * i + c] for c in range(6)])
+        receiver = [mbs.GetSensorStoredData(number) for number in items.sensors.values()]
+        write_csv(Path(folder) / "receiver.csv", ["time_s"] + list(items.sensors),
+                  [receiver[0][:, 0]] + [r[:, 1] for r in receiver])
+    export_time = time.perf_counter() - start
+    python = spent["contact"] + spent["jacobian"] + spent["sensors"]
+    print(f"  build {build_time:.2f} s, solve {solve_time:.1f} s, export {export_time:.2f} s; whole passage: "
+          f"solve {solve_time * scale:.0f} s, total {build_time + (solve_time + export_time) * scale:.0f} s "
+          f"(target 60 s)")
+    print(f"  per step {1e3 * solve_time / steps:.3f} ms: Python contact functions {1e3 * spent['contact'] / steps:.3f} ms "
+          f"({spent['calls'] / steps:.1f} calls a step), Jacobian {1e3 * spent['jacobian'] / steps:.3f} ms, "
+          f"wheel sensor {1e3 * spent['sensors'] / steps:.3f} ms; the rest, {1e3 * (solve_time - python) / steps:.3f} ms, "
+          f"is Exudyn (solver and its calls into Python)")
+    forces = np.array([wheels[:, 1 + 6 * i] for i in range(len(AXLES))])
+    velocity = mbs.GetSensorStoredData(items.sensors["receiver_velocity"])[:, 1]
+    print(f"  contact force per wheel: min {forces.min() / 1e3:.2f} kN, max {forces.max() / 1e3:.2f} kN; "
+          f"receiver velocity peak {np.abs(velocity).max() * 1e3:.3f} mm/s")
+    return dict(solve=solve_time, steps=steps, forces=forces, velocity=velocity, time=wheels[:, 0])
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--fraction", type=float, default=1.0, help="fraction of the passage to run")
+    parser.add_argument("--coupling", choices=["implicit", "predicted", "both"], default="both")
     args = parser.parse_args()
-    passage = 30.0 / SPEED
-    duration = passage * args.fraction
+    duration = 30.0 / SPEED * args.fraction
     scale = 1.0 / args.fraction
-
-    start = time.perf_counter()
-    sc, mbs, items, sensors, keep = build(True, 30.0)     # the whole passage's contact path, always
-    build_time = time.perf_counter() - start
-    hub = items.contact_points[0].hub
-    spent = timed(hub)
-    # the hub's methods were bound into the Exudyn object at build time: re-point them
-    mbs.SetObjectParameter(hub.item, "forceUserFunction", hub.force)
-    mbs.SetObjectParameter(hub.item, "jacobianUserFunction", hub.jacobian)
-    mbs.Assemble()
-    print(f"coach, 4 axles, {SPEED * 3.6:.0f} km/h, {TRACK.sleepers} sleepers, "
-          f"{mbs.systemData.ODE2Size()} ODE2 coordinates, {int(round(duration / STEP))} steps of {STEP:g} s "
-          f"({args.fraction:g} of the passage)")
-    start = time.perf_counter()
-    mbs.SolveDynamic(settings(duration))
-    solve_time = time.perf_counter() - start
-
-    start = time.perf_counter()
-    with tempfile.TemporaryDirectory() as folder:
-        for i, s in enumerate(sensors):
-            for name, number in s.items():
-                np.savetxt(Path(folder) / f"{name}_{i}.csv", mbs.GetSensorStoredData(number), delimiter=",")
-        for name, number in items.sensors.items():
-            np.savetxt(Path(folder) / f"{name}.csv", mbs.GetSensorStoredData(number), delimiter=",")
-    export_time = time.perf_counter() - start
-    forces = [mbs.GetSensorStoredData(s["contact_force"])[:, 1] for s in sensors]
-    velocity = mbs.GetSensorStoredData(items.sensors["receiver_velocity"])[:, 1]
-
-    # reference in the same run: the track alone, 2 % of the steps
-    ref_duration = 0.02 * passage
+    runs = {c: passage(c, duration, scale) for c in (["implicit", "predicted"] if args.coupling == "both"
+                                                     else [args.coupling])}
+    # reference in the same run: the track alone, 2 % of the passage
+    ref_duration = 0.02 * 30.0 / SPEED
     _sc0, mbs0, *_ = build(False, 0.0)
     start = time.perf_counter()
     mbs0.SolveDynamic(settings(ref_duration))
     per_step_ref = (time.perf_counter() - start) / round(ref_duration / STEP)
-
-    steps = round(duration / STEP)
-    python = spent["force"] + spent["jacobian"] + spent["sensors"]
-    print(f"build {build_time:.2f} s, solve {solve_time:.1f} s, export {export_time:.1f} s "
-          f"(whole passage: solve {solve_time * scale:.0f} s, total {(build_time + (solve_time + export_time) * scale):.0f} s; target 60 s)")
-    print(f"  Python contact functions {python:.1f} s = {100 * python / solve_time:.0f} % of the solve: "
-          f"forces {spent['force']:.1f} s ({spent['calls']} calls, {spent['calls'] / steps:.1f} per step, "
-          f"{1e6 * spent['force'] / max(spent['calls'], 1):.0f} us each), Jacobian {spent['jacobian']:.2f} s, "
-          f"sensors {spent['sensors']:.1f} s")
-    print(f"  per step {1e3 * solve_time / steps:.3f} ms; the track alone {1e3 * per_step_ref:.3f} ms "
-          f"(ratio {solve_time / steps / per_step_ref:.1f})")
-    print(f"  contact force per wheel: min {min(f.min() for f in forces) / 1e3:.1f} kN, "
-          f"max {max(f.max() for f in forces) / 1e3:.1f} kN; receiver velocity peak {np.abs(velocity).max() * 1e3:.2f} mm/s")
+    for coupling, run in runs.items():
+        print(f"{coupling}: {1e3 * run['solve'] / run['steps']:.3f} ms a step, {run['solve'] / run['steps'] / per_step_ref:.2f} "
+              f"times the track alone ({1e3 * per_step_ref:.3f} ms a step)")
+    if len(runs) == 2:
+        a, b = runs["implicit"], runs["predicted"]
+        dynamic = np.abs(a["forces"] - a["forces"][:, :1]).max()
+        print(f"predicted against implicit: contact force within {np.abs(a['forces'] - b['forces']).max():.1f} N "
+              f"({100 * np.abs(a['forces'] - b['forces']).max() / dynamic:.2f} % of the largest dynamic force, "
+              f"{dynamic / 1e3:.2f} kN), receiver velocity within "
+              f"{100 * np.abs(a['velocity'] - b['velocity']).max() / np.abs(a['velocity']).max():.2f} % of its peak; "
+              f"speed-up {a['solve'] / b['solve']:.2f}x")
 
 
 if __name__ == "__main__":

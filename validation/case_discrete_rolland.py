@@ -8,7 +8,7 @@ loss factor 0.25, sleeper 162 kg, ballast 50 MN/m with loss factor 1.0, all hyst
 Rolland's database: E = 210 GPa, G = 80.769 GPa, I = 3.037e-5 m^4, A = 76.70 cm^2, shear
 coefficient 0.393 (vertical), 60.2 kg/m, rho = 7860 kg/m^3, loss factor 0.02.
 
-Railexu's side: :func:`railexu.track.discrete.periodic_receptance` with ``beam = "timoshenko"``
+Railexu's side: :func:`railexu.track.discrete.periodic_receptance` with ``rail_beam = "timoshenko"``
 and ``hysteretic=True`` (Rolland's damping model), infinite track (Rolland's 241 supports are
 72 m each side: the ends do not matter with these losses). The Exudyn model itself has an Euler
 rail, so this case checks the independent reference the Exudyn model is tested against, and the
@@ -34,7 +34,7 @@ if not PEER.exists():
 
 def rolland_track(beam: str = "timoshenko") -> DiscreteTrack:
     e, g, inertia, area, kappa, rho = 210e9, 80.769e9, 3.037e-5, 76.70e-4, 0.393, 7860.0
-    return DiscreteTrack(beam=beam, rail_bending_stiffness=e * inertia, rail_mass_per_length=60.2,
+    return DiscreteTrack(rail_beam=beam, rail_bending_stiffness=e * inertia, rail_mass_per_length=60.2,
                          rail_loss_factor=0.02, rail_shear_stiffness=kappa * g * area,
                          rail_rotary_inertia=rho * inertia, pad_stiffness=300e6, pad_loss_factor=0.25,
                          sleeper_mass=162.0, sleeper_spacing=0.6, ballast_stiffness=50e6,

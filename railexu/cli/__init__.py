@@ -56,8 +56,9 @@ def build_parser() -> argparse.ArgumentParser:
     _writing(run, "railexu-results/<scenario>-run")
     run.set_defaults(func=commands.cmd_run)
 
-    track = sub.add_parser("track", help="fit the 2-DOF track to a continuous track; write receptances")
-    track.add_argument("scenario", help="scenario TOML with [track] model = \"continuous\"")
+    track = sub.add_parser("track", help="receptances: a continuous track and its 2-DOF fit, or a discrete track "
+                                         "(Exudyn model, periodic solution, continuous support)")
+    track.add_argument("scenario", help="scenario TOML with [track] model = \"continuous\" or \"discrete\"")
     _writing(track, "railexu-results/<scenario>-track", memory=False)
     track.set_defaults(func=commands.cmd_track)
 

@@ -66,8 +66,11 @@ def cmd_track(args: argparse.Namespace) -> int:
     from railexu.track import fit_two_dof
 
     scenario = _scenario(args.scenario)
+    if scenario.discrete_track is not None:
+        return _discrete_track_command(args, scenario)
     if scenario.continuous_track is None:
-        raise ScenarioError("[track] model", "two_dof", '"continuous" for railexu track (a 2-DOF track has no fit)')
+        raise ScenarioError("[track] model", "two_dof", '"continuous" or "discrete" for railexu track '
+                                                        '(a 2-DOF track has no fit)')
     out = _out(args, "track", default_out(args.scenario, "track"))
     fit = fit_two_dof(scenario.continuous_track)
     kernel = track_kernel(scenario.continuous_track) if scenario.receiver is not None else None
@@ -79,6 +82,26 @@ def cmd_track(args: argparse.Namespace) -> int:
           f"sleeper {t.sleeper_mass:.1f} kg, ballast {t.ballast_stiffness / 1e6:.1f} MN/m {t.ballast_damping / 1e3:.1f} kN s/m")
     print(f"  natural frequencies {fit.natural_frequencies[0]:.1f} and {fit.natural_frequencies[1]:.1f} Hz; "
           f"point receptance within {fit.rms_db_error:.2f} dB RMS ({fit.max_db_error:.2f} dB max) of the continuous one")
+    return 0
+
+
+def _discrete_track_command(args: argparse.Namespace, scenario) -> int:
+    """``railexu track`` of a discrete track: the receptances of the built Exudyn model, of the
+    periodic solution and of the continuous support (receptance.csv/.png, track_discrete.json)."""
+    from railexu.export.discrete_track import write_discrete_track_outputs
+    from railexu.export.folder import atomic_folder
+
+    out = _out(args, "track", default_out(args.scenario, "track"))
+    with atomic_folder(out, "track", overwrite=args.overwrite) as work:
+        report = write_discrete_track_outputs(scenario.discrete_track, work)
+    track = scenario.discrete_track
+    print(f"track receptances written to {out}")
+    print(f"  discrete track: {track.sleepers} sleepers at {track.sleeper_spacing:g} m, rail from "
+          f"{track.rail_start:g} to {track.rail_start + track.length:g} m; pinned-pinned frequency "
+          f"{report['pinned_pinned_frequency_Hz']:.0f} Hz")
+    print(f"  built Exudyn model against the periodic solution ({report['frequency_range_Hz'][0]:g}-"
+          f"{report['frequency_range_Hz'][1]:g} Hz): within {report['max_difference_over_sleeper_dB']:.3f} dB "
+          f"over a sleeper, {report['max_difference_midspan_dB']:.3f} dB at midspan")
     return 0
 
 

@@ -17,6 +17,20 @@ def write_receiver_velocity(velocity, path: Path) -> Path:
                      [velocity.time, velocity.velocity, *velocity.shares])
 
 
+#: Columns of receiver_velocity.csv on a discrete track (the track's own sensors).
+TRACK_RECEIVER_COLUMNS = ["time_s", "rail_velocity_m_s", "rail_displacement_m", "rail_acceleration_m_s2",
+                          "sleeper_velocity_m_s", "sleeper_displacement_m"]
+
+
+def write_track_receiver(receiver, path: Path) -> Path:
+    """receiver_velocity.csv of a discrete track: the rail's velocity, displacement and acceleration at
+    the receiver and the nearest sleeper's velocity and displacement (upward; displacements from
+    the track at rest under its own weight), every time step, as its sensors recorded them."""
+    return write_csv(path, TRACK_RECEIVER_COLUMNS,
+                     [receiver.time, receiver.velocity, receiver.displacement, receiver.acceleration,
+                      receiver.sleeper_velocity, receiver.sleeper_displacement])
+
+
 def write_receiver_spectrum(spectrum: tuple[np.ndarray, np.ndarray], path: Path) -> Path:
     """receiver_spectrum.csv: band_centre_Hz (exact), nominal_centre_Hz, level_dB_re_1e-9_m_s."""
     centres, levels = spectrum

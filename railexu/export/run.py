@@ -12,7 +12,7 @@ import railexu
 from railexu.export.figures import bodies_figure, contact_force_figure, wheel_forces_figure
 from railexu.export.folder import atomic_folder
 from railexu.export.receiver import (receiver_spectrum_figure, receiver_velocity_figure,
-                                     write_receiver_spectrum, write_receiver_velocity)
+                                     write_receiver_spectrum, write_receiver_velocity, write_track_receiver)
 from railexu.export.tables import write_bodies, write_json, write_time_history
 
 
@@ -28,13 +28,29 @@ def summary(outcome, model: str) -> dict[str, Any]:
         "contact_model": model,
         **outcome.metrics(model),
         "contact_patch": contact_patch_summary(outcome.scenario, result.statics.contact_force),
-        "track_two_dof": asdict(result.track),
+        **track_summary(outcome.scenario, result),
         **({"track_fit": outcome.fit.to_dict()} if outcome.fit is not None else {}),
         "profile": ([p.info for p in result.profiles] if len(result.profiles) > 1
                     else result.profiles[0].info),
         "scenario": outcome.scenario.to_dict(),
         "versions": versions(),
     }
+
+
+def track_summary(scenario, result) -> dict[str, Any]:
+    """The track the wheels ran on: ``track_two_dof`` (given or fitted), or ``track_discrete`` (the
+    discrete track as placed and sized, its length, and its pinned-pinned frequency)."""
+    if scenario.discrete_track is None:
+        return {"track_two_dof": asdict(result.track)}
+    from railexu.track.discrete import pinned_pinned_frequency
+
+    track = scenario.discrete_track
+    return {"track_discrete": {**asdict(track), "length_m": track.length,
+                               "rail_end_m": track.rail_start + track.length,
+                               "pinned_pinned_frequency_Hz": pinned_pinned_frequency(track),
+                               "contact_coupling_used": track.coupling_for(scenario.solver.step,
+                                                                           scenario.solver.scheme),
+                               "sleeper_passing_frequency_Hz": scenario.speed / track.sleeper_spacing}}
 
 
 def contact_patch_summary(scenario, static_force: float) -> dict[str, Any]:
@@ -79,8 +95,11 @@ def write_model_folder(outcome, model: str, folder: Path) -> list[Path]:
     paths += contact_force_figure({model: result}, folder / "contact_force.png")
     if len(result.wheels) > 1:
         paths += wheel_forces_figure(result, folder / "contact_force_wheels.png")
-    if model in outcome.receiver:
+    if model in outcome.receiver and outcome.scenario.discrete_track is not None:
+        paths.append(write_track_receiver(outcome.receiver[model], folder / "receiver_velocity.csv"))
+    elif model in outcome.receiver:
         paths.append(write_receiver_velocity(outcome.receiver[model], folder / "receiver_velocity.csv"))
+    if model in outcome.receiver:
         paths.append(write_receiver_spectrum(outcome.spectra[model], folder / "receiver_spectrum.csv"))
         paths += receiver_spectrum_figure({model: outcome.spectra[model]}, folder / "receiver_spectrum.png")
     return paths

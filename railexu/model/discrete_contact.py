@@ -31,6 +31,8 @@ class ContactHub:
         self.wheels: list[dict] = []
         self._sensor_time = None
         self._sensor_values = None
+        #: (time, q, q_t) of the last state the wheel sensor read (the predicted hub reuses it)
+        self.state_cache = None
 
     def _rebuild(self, mbs):
         wheel_nodes = []
@@ -161,6 +163,72 @@ class ContactHub:
         return self._sensor_values
 
 
+    def global_indices(self, mbs) -> list[int]:
+        """Global ODE2 index of each hub-local coordinate (wheel coordinates, then the rail DOFs)."""
+        return [int(v) for v in mbs.systemData.GetObjectLTGODE2(self.item)]
+
+    def contact_values(self, index: int, approach: float, t: float) -> tuple[float, float]:
+        """(contact force N, approach m) of wheel ``index`` to record, from the approach of the
+        converged state at time t: here the force law of that approach."""
+        return self._fast[index][3](approach, t), approach
+
+    def add_wheel_sensor(self, mbs, sleeper_nodes: list[int], sleeper_spacing: float) -> int:
+        """One sensor of every wheel's histories, evaluated once per step for all wheels.
+
+        Columns after the time, per wheel i (6 each, from ``1 + 6 i``): contact force (N),
+        approach (m), rail displacement and velocity under the wheel at x_i(t) (m, m/s; the beam's
+        Hermite shape functions of q and q_t), and the sleeper displacement and velocity at x_i(t)
+        (m, m/s; linear between the two sleepers either side of the wheel).
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+            The system (the hub's object already added).
+        sleeper_nodes : list of int
+            The sleepers' ``Node1D`` numbers, in order along x.
+        sleeper_spacing : float
+            d, m (the sleepers at (n + 1/2) d).
+        """
+        hub = self
+        cache: dict[str, Any] = {}
+
+        def values(mbs, t, sensorNumbers, factors, configuration):  # noqa: N803 (Exudyn's signature)
+            if "ltg" not in cache:
+                cache["ltg"] = hub.global_indices(mbs)
+                cache["sleepers"] = [int(mbs.GetNodeODE2Index(n)) for n in sleeper_nodes]
+            ltg, sl = cache["ltg"], cache["sleepers"]
+            q = mbs.systemData.GetODE2Coordinates()
+            v = mbs.systemData.GetODE2Coordinates_t()
+            hub.state_cache = (t, q, v)
+            local, h, last, d = hub._local_list, hub.mesh.element_length, hub.mesh.elements - 1, sleeper_spacing
+            out = []
+            contact = hub.contact_values
+            for i, (x0, speed, yc, law, _x_min, _x_max, _label) in enumerate(hub._fast):
+                x = x0 + speed * t
+                s = x / h
+                e = min(max(int(s), 0), last)
+                xi = s - e
+                x2 = xi * xi
+                x3 = x2 * xi
+                n1, n2, n3, n4 = 1.0 - 3.0 * x2 + 2.0 * x3, h * (xi - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3, h * (x3 - x2)
+                a, b = local[e], local[e + 1]
+                i1, i2, i3, i4 = ltg[a], ltg[a + 1], ltg[b], ltg[b + 1]
+                w = n1 * q[i1] + n2 * q[i2] + n3 * q[i3] + n4 * q[i4]
+                wt = n1 * v[i1] + n2 * v[i2] + n3 * v[i3] + n4 * v[i4]
+                u = w - q[ltg[yc]]
+                r = x / d - 0.5
+                k = min(max(int(r) if r >= 0 else -1, 0), len(sl) - 2)
+                frac = min(max(r - k, 0.0), 1.0)
+                ws = (1.0 - frac) * q[sl[k]] + frac * q[sl[k + 1]]
+                vs = (1.0 - frac) * v[sl[k]] + frac * v[sl[k + 1]]
+                force, u = contact(i, u, t)
+                out += [force, u, w, wt, ws, vs]
+            return out
+
+        self._wheel_sensor_function = values
+        return mbs.AddSensor(SensorUserFunction(sensorUserFunction=values, storeInternal=True, writeToFile=False))
+
+
 class DiscreteContactPoint:
     """Where one wheel meets the shared discrete rail (implements :class:`~railexu.model.joints.ContactPoint`).
 
@@ -213,7 +281,8 @@ class DiscreteContactPoint:
         self.index = len(hub.wheels)
         item = hub.register(mbs, dict(label=wheel.label, node=int(wheel.node), coordinate=int(wheel.coordinate),
                                       position=self.position, speed=self.speed, x_min=x_min, x_max=x_max,
-                                      blocks=blocks, law=law))
+                                      blocks=blocks, law=law, marker=int(wheel.marker),
+                                      static_approach=self.static_rail_displacement - wheel.static_displacement))
         return item, (expression, approach_var, time_var, law)
 
     def add_sensors(self, mbs, connector: int) -> dict[str, int]:

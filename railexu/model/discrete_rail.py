@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from railexu.track.discrete import DiscreteTrack
+from railexu.scenario import DiscreteTrack
 
 
 @dataclass(frozen=True)

@@ -83,7 +83,7 @@ from railexu.model.discrete_rail import (
     rail_mesh,
     system_matrices,
 )
-from railexu.track.discrete import DiscreteTrack
+from railexu.scenario import DiscreteTrack
 
 _OUT = exu.OutputVariableType
 esym = exu.symbolic
@@ -178,7 +178,8 @@ def _matrix(a) -> exu.MatrixContainer:
 
 def add_discrete_track(mbs, track: DiscreteTrack, *, ground_marker: int, gravity: float,
                        wheels: Sequence[Any] = (), speed: float = 0.0, receiver_position: float | None = None,
-                       travel: float | None = None, end_clearance: float = 3.0) -> DiscreteTrackItems:
+                       travel: float | None = None, end_clearance: float = 3.0,
+                       contact_coupling: str = "implicit") -> DiscreteTrackItems:
     """Add the discretely supported rail, its sleepers, one contact point per wheel and the receiver sensors.
 
     Parameters
@@ -204,6 +205,11 @@ def add_discrete_track(mbs, track: DiscreteTrack, *, ground_marker: int, gravity
         to ``end_clearance`` from the far end).
     end_clearance : float
         Least distance of a wheel or the receiver from a rail end, m.
+    contact_coupling : str
+        ``"implicit"``: the contacts are one ``ObjectGenericODE2`` in the Newton iteration
+        (:class:`~railexu.model.discrete_contact.ContactHub`); ``"predicted"``: loads set once per
+        step from the predicted state (:class:`~railexu.model.discrete_predicted.PredictedContactHub`,
+        several times faster on long rails, for steps of about 1e-5 s).
 
     Returns
     -------
@@ -265,7 +271,14 @@ def add_discrete_track(mbs, track: DiscreteTrack, *, ground_marker: int, gravity
             loads.append(mbs.AddLoad(LoadCoordinate(markerNumber=marker, load=-track.sleeper_mass * gravity)))
         sleeper_nodes.append(node)
     contact_points = []
-    hub = ContactHub(mesh, layout)
+    if contact_coupling == "implicit":
+        hub = ContactHub(mesh, layout)
+    elif contact_coupling == "predicted":
+        from railexu.model.discrete_predicted import PredictedContactHub
+
+        hub = PredictedContactHub(mesh, layout)
+    else:
+        raise ValueError(f"contact_coupling must be 'implicit' or 'predicted', not {contact_coupling!r}")
     for w in wheels:
         e, xi = mesh.element_at(w.position)
         static_w = float(hermite(xi, h) @ static[2 * e:2 * e + 4])
@@ -325,4 +338,97 @@ def model_receptance(mbs, items: DiscreteTrackItems, frequency, force_position: 
         rhs[f_dof] = 1.0
         x = spla.spsolve((k + 1j * omega * d - omega**2 * m).tocsc(), rhs)
         out.append(x[r_dofs])
+    return np.array(out)
+
+
+@dataclass(kw_only=True)
+class BuiltReceptance:
+    """Point receptances of the built Exudyn track at mid-rail (see :func:`built_track_receptance`).
+
+    Attributes
+    ----------
+    frequency : ndarray
+        Hz.
+    over_sleeper, midspan : ndarray
+        Complex point receptance over a sleeper and at the midspan beside it, m/N (displacement in
+        the direction of the force).
+    over_sleeper_position, midspan_position : float
+        Where, in the rail's coordinate (0 at its start), m.
+    """
+
+    frequency: np.ndarray
+    over_sleeper: np.ndarray
+    midspan: np.ndarray
+    over_sleeper_position: float
+    midspan_position: float
+
+
+def built_track_receptance(track: DiscreteTrack, frequency) -> BuiltReceptance:
+    """Build ``track`` alone in a fresh Exudyn system (no wheels, no gravity), assemble it and take
+    its point receptances over the sleeper nearest mid-rail and at the midspan before it from the
+    linearised system (:func:`model_receptance`).
+
+    Parameters
+    ----------
+    track : DiscreteTrack
+        The track (``sleepers`` set).
+    frequency : array_like
+        Hz.
+    """
+    from exudyn.itemInterface import NodePointGround
+
+    d = track.sleeper_spacing
+    midspan = (track.sleepers // 2) * d               # sleepers at (n + 1/2) d: midspans at n d
+    over_sleeper = midspan + 0.5 * d
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
+    marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+    items = add_discrete_track(mbs, track, ground_marker=marker, gravity=0.0, receiver_position=midspan,
+                               end_clearance=0.0)
+    mbs.Assemble()
+    frequency = np.atleast_1d(np.asarray(frequency, dtype=float))
+    point = point_receptances(mbs, items, frequency, [over_sleeper, midspan])
+    return BuiltReceptance(frequency=frequency, over_sleeper=point[:, 0], midspan=point[:, 1],
+                           over_sleeper_position=over_sleeper, midspan_position=midspan)
+
+
+def point_receptances(mbs, items: DiscreteTrackItems, frequency, positions) -> np.ndarray:
+    """Point receptances at several positions (m, on beam nodes) of the built, assembled track, one
+    sparse LU factorisation per frequency for all of them (as :func:`model_receptance`), m/N.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        The assembled system.
+    items : DiscreteTrackItems
+        What :func:`add_discrete_track` added.
+    frequency : array_like
+        Hz.
+    positions : sequence of float
+        Rail positions, m.
+
+    Returns
+    -------
+    ndarray
+        Complex, shape ``(len(frequency), len(positions))``.
+    """
+    import scipy.sparse as sp
+
+    m, k, d = mbs.ComputeLinearizedSystem()
+    m, k, d = sp.csc_matrix(m), sp.csc_matrix(k), sp.csc_matrix(d)
+    h = items.mesh.element_length
+
+    def dof(x):
+        block, c = items.rail_coordinate(int(round(x / h)))
+        return mbs.GetNodeODE2Index(block) + c
+
+    dofs = [dof(x) for x in positions]
+    rhs = np.zeros((k.shape[0], len(dofs)), dtype=complex)
+    rhs[dofs, np.arange(len(dofs))] = 1.0
+    out = []
+    for f in np.atleast_1d(frequency):
+        omega = 2.0 * np.pi * f
+        lu = spla.splu((k + 1j * omega * d - omega**2 * m).tocsc())
+        out.append(lu.solve(rhs)[dofs, np.arange(len(dofs))])
     return np.array(out)

@@ -17,12 +17,13 @@ import numpy as np
 
 from railexu.defaults import defaults
 from railexu.errors import ScenarioError
-from railexu.scenario.train import parse_train
+from railexu.scenario.train import parse_train, train_of
 from railexu.scenario.reader import _Table, read_toml
 from railexu.scenario.sections import (COMPONENTS, WheelRow, Contact, ContinuousTrack, CorrugationComponent,
                                        FlatComponent, HarmonicComponent, MeasuredComponent, Profile,
                                        ProfileComponent, RandomComponent, Receiver, SampledComponent,
                                        Scenario, Slab, Solver, TwoDofTrack, PaperWheel, default_of,
+                                       DiscreteTrack, SupportedRail,
                                        input_keys, section_classes)
 
 
@@ -73,15 +74,24 @@ def parse_scenario(data: dict[str, Any], base: Path | str = ".") -> Scenario:
     else:
         vehicle = _vehicle(data["vehicle"], solver.gravity)
         wheel_radius = vehicle.wheel_radius
-    track, continuous, support = _track(data["track"])
+    track, supported, support = _track(data["track"])
+    continuous = supported if isinstance(supported, ContinuousTrack) else None
+    discrete = supported if isinstance(supported, DiscreteTrack) else None
     slab = _slab(data.get("slab"), support)
     contact = _contact(data["contact"], wheel_radius, base)
     profile = _profile(data.get("profile", {}), base, "profile", wheel_radius)
     bogie = _bogie(data.get("bogie", {}), base, wheel_radius)
-    receiver = _receiver(data.get("receiver"), continuous)
-    return Scenario(vehicle=vehicle, train=train, track=track, continuous_track=continuous, support=support,
-                    slab=slab, contact=contact, profile=profile, solver=solver, bogie=bogie,
-                    receiver=receiver)
+    receiver = _receiver(data.get("receiver"), supported)
+    scenario = Scenario(vehicle=vehicle, train=train, track=track, continuous_track=continuous,
+                        discrete_track=discrete, support=support, slab=slab, contact=contact, profile=profile,
+                        solver=solver, bogie=bogie, receiver=receiver)
+    if discrete is not None:
+        from railexu.vehicle import axle_positions
+
+        starts = [float(x) for positions in axle_positions(train_of(scenario)) for x in positions]
+        _size_discrete(discrete, starts, scenario.speed * solver.duration,
+                       receiver.position if receiver is not None else None, data["track"])
+    return scenario
 
 
 def _solver(table: Any) -> Solver:
@@ -123,12 +133,16 @@ def _vehicle(table: Any, gravity: float) -> PaperWheel:
     )
 
 
-def _track(table: Any) -> tuple[TwoDofTrack | None, ContinuousTrack | None, str]:
+def _track(table: Any) -> tuple[TwoDofTrack | None, ContinuousTrack | DiscreteTrack | None, str]:
+    """``[track]``: the 2-DOF track, or the continuous or discrete track (second value), and the support."""
     if not isinstance(table, dict):
         raise ScenarioError("[track]", table, "a table of keys")
     model = _Table({k: v for k, v in table.items() if k == "model"}, "track", ["model"]).choice(
-        "model", ["two_dof", "continuous"], defaults["track.model"])
-    t = _Table(table, "track", input_keys(TwoDofTrack if model == "two_dof" else ContinuousTrack))
+        "model", ["two_dof", "continuous", "discrete"], defaults["track.model"])
+    cls = {"two_dof": TwoDofTrack, "continuous": ContinuousTrack, "discrete": DiscreteTrack}[model]
+    t = _Table(table, "track", input_keys(cls))
+    if model == "discrete":
+        return None, _discrete_track(t, table), "ballast"
     support = t.choice("support", ["ballast", "slab"], default_of(Scenario, "support"))
     if model == "two_dof":
         if support == "slab":  # the slab damper and its constant force replace the ballast layer
@@ -147,17 +161,30 @@ def _track(table: Any) -> tuple[TwoDofTrack | None, ContinuousTrack | None, str]
         )
         return track, None, support
     beam = t.choice("beam", ["euler", "timoshenko"], default_of(ContinuousTrack, "beam"))
+    continuous = ContinuousTrack(
+        beam=beam, **_supported_rail(t, beam, "beam"),
+        loss_transition_frequency=t.number("loss_transition_frequency",
+                                           default_of(ContinuousTrack, "loss_transition_frequency"),
+                                           low=0.0, low_open=False, unit="Hz"),
+    )
+    return None, continuous, support
+
+
+def _supported_rail(t: _Table, beam: str, beam_key: str) -> dict[str, Any]:
+    """The keys of :class:`~railexu.scenario.tracks.SupportedRail` (rail, pad, sleeper, ballast), checked."""
     if beam == "euler":
+        timoshenko = beam_key == "beam" or "timoshenko" in DISCRETE_RAIL_BEAMS
         for key in ("rail_shear_stiffness", "rail_rotary_inertia"):
             if t.has(key):
-                raise ScenarioError(t.path(key), table[key],
-                                    'only with beam = "timoshenko" (an Euler-Bernoulli rail has no shear '
-                                    'or rotary inertia)')
-    continuous = ContinuousTrack(
-        beam=beam,
+                raise ScenarioError(t.path(key), t.table[key],
+                                    f'only with {beam_key} = "timoshenko" (an Euler-Bernoulli rail has no shear '
+                                    f'or rotary inertia)' if timoshenko else
+                                    f'not on the discrete track: its rail is an Euler-Bernoulli beam ({beam_key} = '
+                                    f'"euler"), which has no shear or rotary inertia')
+    values = dict(
         rail_bending_stiffness=t.number("rail_bending_stiffness", low=0.0, unit="N m^2"),
         rail_mass_per_length=t.number("rail_mass_per_length", low=0.0, unit="kg/m"),
-        rail_loss_factor=t.number("rail_loss_factor", default_of(ContinuousTrack, "rail_loss_factor"),
+        rail_loss_factor=t.number("rail_loss_factor", default_of(SupportedRail, "rail_loss_factor"),
                                   low=0.0, low_open=False),
         rail_shear_stiffness=t.number("rail_shear_stiffness", low=0.0, unit="N") if beam == "timoshenko" else None,
         rail_rotary_inertia=t.number("rail_rotary_inertia", low=0.0, unit="kg m") if beam == "timoshenko" else None,
@@ -165,18 +192,78 @@ def _track(table: Any) -> tuple[TwoDofTrack | None, ContinuousTrack | None, str]
         sleeper_mass=t.number("sleeper_mass", low=0.0, unit="kg"),
         sleeper_spacing=t.number("sleeper_spacing", low=0.0, unit="m"),
         ballast_stiffness=t.number("ballast_stiffness", low=0.0, unit="N/m"),
-        loss_transition_frequency=t.number("loss_transition_frequency",
-                                           default_of(ContinuousTrack, "loss_transition_frequency"),
-                                           low=0.0, low_open=False, unit="Hz"),
     )
     for layer in ("pad", "ballast"):
         if t.one_of(f"{layer}_loss_factor", f"{layer}_damping").endswith("loss_factor"):
-            setattr(continuous, f"{layer}_loss_factor",
-                    t.number(f"{layer}_loss_factor", low=0.0, low_open=False))
+            values[f"{layer}_loss_factor"] = t.number(f"{layer}_loss_factor", low=0.0, low_open=False)
         else:
-            setattr(continuous, f"{layer}_damping",
-                    t.number(f"{layer}_damping", low=0.0, low_open=False, unit="N s/m"))
-    return None, continuous, support
+            values[f"{layer}_damping"] = t.number(f"{layer}_damping", low=0.0, low_open=False, unit="N s/m")
+    return values
+
+
+#: The values the discrete track's ``rail_beam`` and ``support`` accept (extended as models land).
+DISCRETE_RAIL_BEAMS = ["euler"]
+DISCRETE_SUPPORTS = ["ballast"]
+
+
+def _discrete_track(t: _Table, table: dict) -> DiscreteTrack:
+    """``[track] model = "discrete"``; the length and the rail's place are settled by :func:`_size_discrete`."""
+    beam = t.choice("rail_beam", DISCRETE_RAIL_BEAMS, default_of(DiscreteTrack, "rail_beam"))
+    support = t.choice("support", DISCRETE_SUPPORTS, default_of(DiscreteTrack, "support"))
+    values = _supported_rail(t, beam, "rail_beam")
+    sleepers = None
+    if t.has("sleepers") and t.has("length"):
+        raise ScenarioError(t.path("sleepers/length"), [table["sleepers"], table["length"]],
+                            "give either sleepers or length, not both (or neither: sized to the run)")
+    if t.has("sleepers"):
+        sleepers = t.integer("sleepers", low=2)
+    elif t.has("length"):
+        length = t.number("length", low=0.0, unit="m")
+        sleepers = max(2, math.ceil(length / values["sleeper_spacing"] - 1e-9))
+    elements = t.integer("elements_per_span", default_of(DiscreteTrack, "elements_per_span"), low=2)
+    if elements % 2:
+        raise ScenarioError(t.path("elements_per_span"), elements,
+                            "an even integer >= 2 (the sleepers and the midspans sit on beam nodes)")
+    return DiscreteTrack(
+        rail_beam=beam, support=support, **values, sleepers=sleepers,
+        rail_start=t.number("rail_start", None, unit="m"),
+        end_clearance=t.number("end_clearance", default_of(DiscreteTrack, "end_clearance"), low=0.0,
+                               low_open=False, unit="m"),
+        elements_per_span=elements,
+        loss_reference_frequency=t.number("loss_reference_frequency",
+                                          default_of(DiscreteTrack, "loss_reference_frequency"), low=0.0, unit="Hz"),
+        contact_coupling=t.choice("contact_coupling", ["auto", "implicit", "predicted"],
+                                  default_of(DiscreteTrack, "contact_coupling")),
+    )
+
+
+def _size_discrete(track: DiscreteTrack, wheel_starts: list[float], travel: float,
+                   receiver: float | None, given: dict) -> None:
+    """Place and size the discrete rail so that every wheel over the whole run (starting at
+    ``wheel_starts``, m, rolling ``travel``, m) and the receiver stay ``end_clearance`` from its
+    ends; a given ``sleepers``/``length``/``rail_start`` that cannot is refused."""
+    clearance, d = track.end_clearance, track.sleeper_spacing
+    wheels = list(wheel_starts) + [x + travel for x in wheel_starts]
+    points = wheels + ([receiver] if receiver is not None else [])
+    low, high = min(points) - clearance, max(points) + clearance
+    key = "length" if "length" in given else "sleepers"
+    if track.rail_start is None:
+        track.rail_start = low
+    if track.rail_start > low + 1e-9:
+        raise ScenarioError("[track] rail_start", track.rail_start,
+                            f"a number <= {low:g} m: the last wheel (or the receiver) must stay end_clearance = "
+                            f"{clearance:g} m from the rail's start")
+    needed = max(2, math.ceil((high - track.rail_start) / d - 1e-9))
+    if track.sleepers is None:
+        track.sleepers = needed
+    elif track.sleepers < needed:
+        value = given[key]
+        raise ScenarioError(f"[track] {key}", value,
+                            f"at least {needed} sleepers ({needed * d:g} m): the wheels run from {min(wheels):g} "
+                            f"to {max(wheels):g} m"
+                            + (f", the receiver is at {receiver:g} m" if receiver is not None else "")
+                            + f", each end_clearance = {clearance:g} m from a rail end (rail from rail_start = "
+                            f"{track.rail_start:g} m); or leave sleepers and length out to size it to the run")
 
 
 def _slab(table: Any, support: str) -> Slab | None:
@@ -459,10 +546,11 @@ def _bogie(table: Any, base: Path, wheel_radius: float) -> WheelRow:
     return bogie
 
 
-def _receiver(table: Any, continuous: ContinuousTrack | None) -> Receiver | None:
+def _receiver(table: Any, track: ContinuousTrack | DiscreteTrack | None) -> Receiver | None:
     if table is None:
         return None
     t = _Table(table, "receiver", input_keys(Receiver))
-    if continuous is None:
-        raise ScenarioError("[receiver]", table, 'needs [track] model = "continuous" (the kernel comes from it)')
+    if track is None:
+        raise ScenarioError("[receiver]", table, 'needs [track] model = "continuous" (the kernel comes from it) '
+                                                 'or "discrete" (sensors on the rail)')
     return Receiver(position=t.number("position", unit="m"))

@@ -29,6 +29,7 @@ from railexu.scenario.components import (COMPONENTS, CorrugationComponent, FlatC
                                          HarmonicComponent, MeasuredComponent, Profile, ProfileComponent,
                                          RandomComponent, SampledComponent)
 from railexu.scenario.keys import default_of, from_defaults, input_keys  # noqa: F401
+from railexu.scenario.tracks import ContinuousTrack, DiscreteTrack, SupportedRail  # noqa: F401
 
 
 @dataclass(kw_only=True)
@@ -95,70 +96,6 @@ class TwoDofTrack:
     sleeper_mass: float
     ballast_stiffness: float
     ballast_damping: float
-
-
-@dataclass(kw_only=True)
-class ContinuousTrack:
-    """An infinite rail on a continuous two-layer support (pad, sleeper mass, ballast), per rail.
-
-    Stiffnesses are per rail seat; the support per unit length is that divided by ``sleeper_spacing``.
-    Losses are hysteretic: a stiffness k becomes k*(1 + i*loss_factor). A given viscous damping c is
-    turned into the equivalent loss factor c*omega/k at each frequency.
-
-    Attributes
-    ----------
-    beam : str
-        ``"euler"`` (Euler-Bernoulli) or ``"timoshenko"`` (shear and rotary inertia).
-    rail_bending_stiffness : float
-        E*I of the rail, N m^2.
-    rail_mass_per_length : float
-        Rail mass per unit length, kg/m.
-    rail_loss_factor : float
-        Rail material loss factor, 1.
-    rail_shear_stiffness : float or None
-        kappa*G*A of the rail for the Timoshenko beam, N.
-    rail_rotary_inertia : float or None
-        rho*I, rotary inertia per unit length for the Timoshenko beam, kg m.
-    pad_stiffness : float
-        Pad stiffness per rail seat, N/m.
-    pad_loss_factor : float or None
-        Pad loss factor, 1 (or give ``pad_damping``).
-    pad_damping : float or None
-        Pad viscous damping per rail seat, N s/m.
-    sleeper_mass : float
-        Sleeper mass per rail (half a sleeper), kg.
-    sleeper_spacing : float
-        Sleeper spacing, m.
-    ballast_stiffness : float
-        Ballast stiffness per rail seat, N/m.
-    ballast_loss_factor : float or None
-        Ballast loss factor, 1 (or give ``ballast_damping``).
-    ballast_damping : float or None
-        Ballast viscous damping per rail seat, N s/m.
-    loss_transition_frequency : float
-        f_t, Hz: every loss factor acts as eta*tanh(f/f_t), a real stiffness at 0 Hz; 0 gives the
-        textbook eta*sign(f) (see :mod:`railexu.track.receptance`).
-    """
-
-    #: ``[track]`` keys that are not fields (see :class:`TwoDofTrack`).
-    ALTERNATIVE_KEYS: ClassVar[dict[str, str]] = {"model": "Scenario.continuous_track",
-                                                  "support": "Scenario.support"}
-
-    beam: str = from_defaults("track.beam")
-    rail_bending_stiffness: float
-    rail_mass_per_length: float
-    rail_loss_factor: float = 0.0
-    rail_shear_stiffness: float | None = None
-    rail_rotary_inertia: float | None = None
-    pad_stiffness: float
-    pad_loss_factor: float | None = None
-    pad_damping: float | None = None
-    sleeper_mass: float
-    sleeper_spacing: float
-    ballast_stiffness: float
-    ballast_loss_factor: float | None = None
-    ballast_damping: float | None = None
-    loss_transition_frequency: float = from_defaults("track.loss_transition_frequency")
 
 
 @dataclass(kw_only=True)
@@ -316,13 +253,15 @@ class Scenario:
 
     ``track`` is the 2-DOF track the wheel runs on when the file gives one; when it describes a
     continuous track, ``continuous_track`` holds it, ``track`` is None and the run uses the 2-DOF
-    fit (:func:`railexu.simulation.resolve_track`).
+    fit (:func:`railexu.simulation.resolve_track`); a discretely supported track is
+    ``discrete_track`` (``track`` None), the one rail every wheel of the train runs on.
     """
 
     vehicle: PaperWheel | None
     track: TwoDofTrack | None
     train: TrainSection | None = None
     continuous_track: ContinuousTrack | None = field(default=None, metadata={"section": "track"})
+    discrete_track: DiscreteTrack | None = field(default=None, metadata={"section": "track"})
     support: str = from_defaults("track.support", section="track")
     slab: Slab | None = None
     contact: Contact

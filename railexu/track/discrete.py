@@ -1,7 +1,8 @@
 """A rail on discrete supports: parameters and an independent frequency-domain (periodic) solution.
 
-Pure numpy (no Exudyn). The Exudyn model is :mod:`railexu.model.discrete_track`; this module is
-what it is checked against, by a different method:
+Pure numpy (no Exudyn). The track's parameters are the scenario dataclass
+:class:`railexu.scenario.DiscreteTrack` (re-exported here). The Exudyn model is
+:mod:`railexu.model.discrete_track`; this module is what it is checked against, by a different method:
 
 * **Receptance of the infinite periodic track** (:func:`periodic_receptance`): the free infinite
   beam's Green's function ``G(x)`` (Euler-Bernoulli or Timoshenko, two outgoing waves, in closed
@@ -22,8 +23,8 @@ Damping (time-domain model)
 ---------------------------
 A hysteretic loss factor has no exact time-domain form. The time-domain model (and therefore the
 comparison) turns every loss factor into a viscous damper equal to it at
-``loss_reference_frequency`` f_r: ``c = eta k / (2 pi f_r)`` for pad and ballast (per seat), and a
-stiffness-proportional rail damping ``beta = eta_rail / (2 pi f_r)`` (the bending stiffness
+``loss_reference_frequency`` f_r (a ``[track]`` key, default 500 Hz): ``c = eta k / (2 pi f_r)``
+for pad and ballast (per seat), and a stiffness-proportional rail damping ``beta = eta_rail / (2 pi f_r)`` (the bending stiffness
 becomes ``EI (1 + i omega beta)``, the shear stiffness ``kappa G A (1 + i omega beta)``). Given
 ``pad_damping``/``ballast_damping`` are used as they are. :func:`periodic_receptance` uses this
 model by default; ``hysteretic=True`` gives the textbook ``k (1 + i eta)`` instead.
@@ -31,118 +32,17 @@ model by default; ``hysteretic=True`` gives the textbook ``k (1 + i eta)`` inste
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
-#: Default frequency at which a loss factor is turned into a viscous damper, Hz.
-LOSS_REFERENCE_FREQUENCY: float = 500.0
+from railexu.scenario import DiscreteTrack
+
+__all__ = ["DiscreteTrack", "free_beam_waves", "periodic_receptance", "pinned_pinned_frequency", "seat_stiffness",
+           "static_deflection"]
 
 # Tiny dissipation given to an undamped free beam so that its propagating wave has Im k > 0
 # (limiting absorption); it changes no value that matters.
 _LIMITING_ABSORPTION = 1e-9
-
-
-@dataclass(kw_only=True)
-class DiscreteTrack:
-    """A rail on discrete supports (pad, sleeper mass, ballast) every ``sleeper_spacing``, per rail.
-
-    The rail keys and the per-seat support keys are those of the continuous track
-    (:class:`railexu.scenario.ContinuousTrack`). Exactly one of ``*_loss_factor`` and ``*_damping``
-    is used per layer (a loss factor is turned into a viscous damper at
-    ``loss_reference_frequency``, see the module docstring).
-
-    Attributes
-    ----------
-    beam : str
-        ``"euler"`` (Euler-Bernoulli) or ``"timoshenko"`` (shear and rotary inertia).
-    rail_bending_stiffness : float
-        E*I of the rail, N m^2.
-    rail_mass_per_length : float
-        Rail mass per unit length, kg/m.
-    rail_loss_factor : float
-        Rail material loss factor, 1.
-    rail_shear_stiffness : float or None
-        kappa*G*A of the rail for the Timoshenko beam, N.
-    rail_rotary_inertia : float or None
-        rho*I, rotary inertia per unit length for the Timoshenko beam, kg m.
-    pad_stiffness : float
-        Pad stiffness per rail seat, N/m.
-    pad_loss_factor : float or None
-        Pad loss factor, 1 (or give ``pad_damping``).
-    pad_damping : float or None
-        Pad viscous damping per rail seat, N s/m.
-    sleeper_mass : float
-        Sleeper mass per rail (half a sleeper), kg.
-    sleeper_spacing : float
-        Sleeper spacing d, m.
-    ballast_stiffness : float
-        Ballast stiffness per rail seat, N/m.
-    ballast_loss_factor : float or None
-        Ballast loss factor, 1 (or give ``ballast_damping``).
-    ballast_damping : float or None
-        Ballast viscous damping per rail seat, N s/m.
-    sleepers : int
-        Number of sleepers of the finite model; the rail runs from x = 0 to x = sleepers*d, the
-        sleepers sit at x = (n + 1/2) d, n = 0 .. sleepers-1 (free rail ends d/2 beyond the last).
-    elements_per_span : int
-        Beam elements per sleeper span in the Exudyn model (even, so that sleepers sit on nodes).
-    loss_reference_frequency : float
-        Frequency at which loss factors become viscous dampers, Hz.
-    """
-
-    beam: str = "euler"
-    rail_bending_stiffness: float
-    rail_mass_per_length: float
-    rail_loss_factor: float = 0.0
-    rail_shear_stiffness: float | None = None
-    rail_rotary_inertia: float | None = None
-    pad_stiffness: float
-    pad_loss_factor: float | None = None
-    pad_damping: float | None = None
-    sleeper_mass: float
-    sleeper_spacing: float
-    ballast_stiffness: float
-    ballast_loss_factor: float | None = None
-    ballast_damping: float | None = None
-    sleepers: int = 100
-    elements_per_span: int = 6
-    loss_reference_frequency: float = LOSS_REFERENCE_FREQUENCY
-
-    @property
-    def length(self) -> float:
-        """Rail length of the finite model, m."""
-        return self.sleepers * self.sleeper_spacing
-
-    def sleeper_positions(self) -> np.ndarray:
-        """Sleeper positions of the finite model, m."""
-        return (np.arange(self.sleepers) + 0.5) * self.sleeper_spacing
-
-    def _viscous(self, stiffness: float, loss: float | None, damping: float | None) -> float:
-        if damping is not None:
-            return float(damping)
-        return (loss or 0.0) * stiffness / (2.0 * math.pi * self.loss_reference_frequency)
-
-    @property
-    def pad_viscous_damping(self) -> float:
-        """Pad damper of the time-domain model, N s/m per seat."""
-        return self._viscous(self.pad_stiffness, self.pad_loss_factor, self.pad_damping)
-
-    @property
-    def ballast_viscous_damping(self) -> float:
-        """Ballast damper of the time-domain model, N s/m per seat."""
-        return self._viscous(self.ballast_stiffness, self.ballast_loss_factor, self.ballast_damping)
-
-    @property
-    def rail_stiffness_damping(self) -> float:
-        """Stiffness-proportional rail damping beta of the time-domain model, s."""
-        return self.rail_loss_factor / (2.0 * math.pi * self.loss_reference_frequency)
-
-    @property
-    def static_seat_stiffness(self) -> float:
-        """Pad and ballast in series, N/m per seat."""
-        kp, kb = self.pad_stiffness, self.ballast_stiffness
-        return kp * kb / (kp + kb)
 
 
 def seat_stiffness(track: DiscreteTrack, omega: np.ndarray, *, hysteretic: bool = False) -> np.ndarray:

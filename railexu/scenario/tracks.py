@@ -1,0 +1,212 @@
+"""The ``[track]`` dataclasses of a rail on pads, sleepers and ballast: the continuous and the
+discretely supported track, sharing one base (:class:`SupportedRail`) that holds the rail, pad,
+sleeper and ballast keys once.
+
+``[track] model`` picks the class: ``"two_dof"`` (:class:`railexu.scenario.sections.TwoDofTrack`),
+``"continuous"`` (:class:`ContinuousTrack`) or ``"discrete"`` (:class:`DiscreteTrack`). The
+physics live elsewhere: :mod:`railexu.track.receptance` (continuous), :mod:`railexu.track.discrete`
+(the periodic-support solution) and :mod:`railexu.model.discrete_track` (the Exudyn model).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+from railexu.scenario.keys import from_defaults
+
+
+@dataclass(kw_only=True)
+class SupportedRail:
+    """A rail on two-layer supports (pad, sleeper mass, ballast), per rail: the keys every track
+    model with a real rail shares.
+
+    Stiffnesses and dampers are per rail seat (one sleeper); a continuous support is that divided
+    by ``sleeper_spacing``. Exactly one of ``*_loss_factor`` and ``*_damping`` is given per layer.
+
+    Attributes
+    ----------
+    rail_bending_stiffness : float
+        E*I of the rail, N m^2.
+    rail_mass_per_length : float
+        Rail mass per unit length, kg/m.
+    rail_loss_factor : float
+        Rail material loss factor, 1.
+    rail_shear_stiffness : float or None
+        kappa*G*A of the rail for the Timoshenko beam, N.
+    rail_rotary_inertia : float or None
+        rho*I, rotary inertia per unit length for the Timoshenko beam, kg m.
+    pad_stiffness : float
+        Pad stiffness per rail seat, N/m.
+    pad_loss_factor : float or None
+        Pad loss factor, 1 (or give ``pad_damping``).
+    pad_damping : float or None
+        Pad viscous damping per rail seat, N s/m.
+    sleeper_mass : float
+        Sleeper mass per rail (half a sleeper), kg.
+    sleeper_spacing : float
+        Sleeper spacing d, m.
+    ballast_stiffness : float
+        Ballast stiffness per rail seat, N/m.
+    ballast_loss_factor : float or None
+        Ballast loss factor, 1 (or give ``ballast_damping``).
+    ballast_damping : float or None
+        Ballast viscous damping per rail seat, N s/m.
+    """
+
+    rail_bending_stiffness: float
+    rail_mass_per_length: float
+    rail_loss_factor: float = 0.0
+    rail_shear_stiffness: float | None = None
+    rail_rotary_inertia: float | None = None
+    pad_stiffness: float
+    pad_loss_factor: float | None = None
+    pad_damping: float | None = None
+    sleeper_mass: float
+    sleeper_spacing: float
+    ballast_stiffness: float
+    ballast_loss_factor: float | None = None
+    ballast_damping: float | None = None
+
+    def supported_rail_values(self) -> dict:
+        """The shared keys' values (to make another track model of the same rail and supports)."""
+        import dataclasses
+
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(SupportedRail)}
+
+
+@dataclass(kw_only=True)
+class ContinuousTrack(SupportedRail):
+    """An infinite rail on a continuous two-layer support (pad, sleeper mass, ballast), per rail.
+
+    Stiffnesses are per rail seat; the support per unit length is that divided by ``sleeper_spacing``.
+    Losses are hysteretic: a stiffness k becomes k*(1 + i*loss_factor). A given viscous damping c is
+    turned into the equivalent loss factor c*omega/k at each frequency. The rail, pad, sleeper and
+    ballast keys are those of :class:`SupportedRail`.
+
+    Attributes
+    ----------
+    beam : str
+        ``"euler"`` (Euler-Bernoulli) or ``"timoshenko"`` (shear and rotary inertia).
+    loss_transition_frequency : float
+        f_t, Hz: every loss factor acts as eta*tanh(f/f_t), a real stiffness at 0 Hz; 0 gives the
+        textbook eta*sign(f) (see :mod:`railexu.track.receptance`).
+    """
+
+    #: ``[track]`` keys that are not fields (see :class:`railexu.scenario.sections.TwoDofTrack`).
+    ALTERNATIVE_KEYS: ClassVar[dict[str, str]] = {"model": "Scenario.continuous_track",
+                                                  "support": "Scenario.support"}
+
+    beam: str = from_defaults("track.beam")
+    loss_transition_frequency: float = from_defaults("track.loss_transition_frequency")
+
+
+@dataclass(kw_only=True)
+class DiscreteTrack(SupportedRail):
+    """A finite rail on discrete supports (pad, sleeper mass, ballast) every ``sleeper_spacing``,
+    per rail, that every wheel of the train runs on (:mod:`railexu.model.discrete_track`).
+
+    The rail, pad, sleeper and ballast keys are those of :class:`SupportedRail`. The rail runs
+    from ``rail_start`` to ``rail_start + sleepers * sleeper_spacing`` in the scenario's coordinate
+    (that of ``[bogie] start`` / ``[train] leading_axle_position``); in the rail's own coordinate
+    x (0 at its start) the sleepers sit at x = (n + 1/2) d, n = 0 .. sleepers - 1, so both ends are
+    free, d/2 beyond the first and last sleeper. Loss factors become viscous dampers at
+    ``loss_reference_frequency`` (``c = eta k / (2 pi f_r)``; the rail's a stiffness-proportional
+    damping ``beta = eta_rail / (2 pi f_r)``); given dampers are used as they are.
+
+    Attributes
+    ----------
+    rail_beam : str
+        The rail's beam theory: ``"euler"`` (Euler-Bernoulli beam elements).
+    support : str
+        What carries the sleepers: ``"ballast"`` (a spring-damper to the fixed ground per sleeper).
+    sleepers : int or None
+        Number of sleepers (given as ``sleepers``, or ``length`` in m rounded up to whole spans;
+        None before the scenario sizes it to the run, see :func:`railexu.scenario.parse_scenario`).
+    rail_start : float or None
+        Position of the rail's start in the scenario's coordinate, m (None: before the scenario
+        places it, ``end_clearance`` behind the last wheel at t = 0).
+    end_clearance : float
+        Least distance of every wheel (over the whole run) and of the receiver from a rail end, m.
+    elements_per_span : int
+        Euler beam elements per sleeper span (even, so that the sleepers and the midspans sit on
+        beam nodes).
+    loss_reference_frequency : float
+        f_r, Hz: where a loss factor equals the viscous damper that replaces it.
+    contact_coupling : str
+        How the wheels' contacts enter the solver: ``"implicit"`` (in the Newton iteration),
+        ``"predicted"`` (loads set once per step from the predicted state, several times faster) or
+        ``"auto"`` (predicted for steps up to ``defaults["track.predicted_max_step"]`` with the
+        generalized-alpha scheme, else implicit); see :mod:`railexu.model.discrete_predicted`.
+    """
+
+    #: ``[track]`` keys that are not fields: ``model`` picks the class, ``length`` gives ``sleepers``.
+    ALTERNATIVE_KEYS: ClassVar[dict[str, str]] = {"model": "Scenario.discrete_track", "length": "sleepers"}
+
+    rail_beam: str = from_defaults("track.rail_beam")
+    support: str = from_defaults("track.discrete_support")
+    sleepers: int | None = None
+    rail_start: float | None = None
+    end_clearance: float = from_defaults("track.end_clearance")
+    elements_per_span: int = from_defaults("track.elements_per_span")
+    loss_reference_frequency: float = from_defaults("track.loss_reference_frequency")
+    contact_coupling: str = from_defaults("track.contact_coupling")
+
+    def coupling_for(self, step: float, scheme: str) -> str:
+        """The contact coupling a run with time step ``step`` (s) and ``scheme`` uses."""
+        from railexu.defaults import defaults
+
+        if self.contact_coupling != "auto":
+            return self.contact_coupling
+        fine = step <= float(defaults["track.predicted_max_step"]) * (1.0 + 1e-9)
+        return "predicted" if fine and scheme == "generalized_alpha" else "implicit"
+
+    @property
+    def beam(self) -> str:
+        """The rail's beam theory (``rail_beam``), under the continuous track's name."""
+        return self.rail_beam
+
+    @property
+    def length(self) -> float:
+        """Rail length of the finite model, m."""
+        return self.sleepers * self.sleeper_spacing
+
+    def sleeper_positions(self):
+        """Sleeper positions in the rail's coordinate (0 at its start), m (numpy array)."""
+        import numpy as np
+
+        return (np.arange(self.sleepers) + 0.5) * self.sleeper_spacing
+
+    def _viscous(self, stiffness: float, loss: float | None, damping: float | None) -> float:
+        if damping is not None:
+            return float(damping)
+        return (loss or 0.0) * stiffness / (2.0 * math.pi * self.loss_reference_frequency)
+
+    @property
+    def pad_viscous_damping(self) -> float:
+        """Pad damper of the time-domain model, N s/m per seat."""
+        return self._viscous(self.pad_stiffness, self.pad_loss_factor, self.pad_damping)
+
+    @property
+    def ballast_viscous_damping(self) -> float:
+        """Ballast damper of the time-domain model, N s/m per seat."""
+        return self._viscous(self.ballast_stiffness, self.ballast_loss_factor, self.ballast_damping)
+
+    @property
+    def rail_stiffness_damping(self) -> float:
+        """Stiffness-proportional rail damping beta of the time-domain model, s."""
+        return self.rail_loss_factor / (2.0 * math.pi * self.loss_reference_frequency)
+
+    @property
+    def static_seat_stiffness(self) -> float:
+        """Pad and ballast in series, N/m per seat."""
+        kp, kb = self.pad_stiffness, self.ballast_stiffness
+        return kp * kb / (kp + kb)
+
+    def to_rail(self, position: float) -> float:
+        """The rail's own coordinate (0 at its start) of a scenario position, m."""
+        return float(position) - (self.rail_start or 0.0)
+
+    def continuous_equivalent(self) -> ContinuousTrack:
+        """The continuous track of the same rail and supports (the support smeared over d)."""
+        return ContinuousTrack(**self.supported_rail_values(), beam=self.rail_beam)
