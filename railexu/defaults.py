@@ -31,7 +31,10 @@ defaults: dict[str, object] = {
     "track.beam": "euler",
     "track.rail_beam": "euler",  # the discrete track's rail
     "track.discrete_support": "ballast",  # the discrete track's support under the sleepers
-    "track.elements_per_span": 6,  # beam elements per sleeper span of the discrete track (even)
+    # beam elements per sleeper span of the discrete track (even): 4 (0.15 m at d = 0.6 m) puts the
+    # built model's receptance within 0.02 dB of the periodic solution to 3 kHz (6: 0.004 dB, 2: 0.31 dB)
+    # with a third fewer coordinates than 6
+    "track.elements_per_span": 4,
     "track.loss_reference_frequency": 500.0,  # Hz, discrete track: a loss factor eta becomes c = eta k / (2 pi f_r)
     "track.contact_coupling": "auto",  # discrete track: "auto", "implicit" or "predicted" contacts
     # largest step at which "auto" predicts the contact forces (the flat impact of the global model:

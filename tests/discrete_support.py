@@ -27,7 +27,7 @@ def ballasted(**changes) -> DiscreteTrack:
     """The reference README's ballasted track (Thompson style), per rail, on discrete sleepers."""
     values = dict(rail_bending_stiffness=6.42e6, rail_mass_per_length=60.0, rail_loss_factor=0.02,
                   pad_stiffness=3.5e8, pad_loss_factor=0.25, sleeper_mass=162.0, sleeper_spacing=0.6,
-                  ballast_stiffness=5.0e7, ballast_loss_factor=1.0, sleepers=100)
+                  ballast_stiffness=5.0e7, ballast_loss_factor=1.0, sleepers=100, elements_per_span=6)
     values.update(changes)
     return DiscreteTrack(**values)
 

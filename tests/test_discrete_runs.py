@@ -238,10 +238,11 @@ def test_the_discrete_default_scenario_runs_through_the_cli(tmp_path):
                           "sleeper_velocity_m_s", "sleeper_displacement_m"]
         summary = json.loads((folder / "summary.json").read_text())
         assert summary["receiver_source"] == "discrete track sensors (no convolution)"
-        assert summary["receiver_position_m"] == pytest.approx(0.5, abs=0.05)
+        # the sensors sit on the beam node nearest 0.5 m: within half an element (0.15 m / 2)
+        assert summary["receiver_position_m"] == pytest.approx(0.5, abs=0.075 + 1e-9)
         assert summary["max_contact_force_N"] > 2 * summary["static_contact_force_N"]     # the flat's impact
         assert (folder / "time_history_wheel2.csv").exists() and (folder / "receiver_spectrum.csv").exists()
-    assert "RMS rail velocity at 0.5 m" in done.stdout
+    assert "RMS rail velocity at 0.55 m" in done.stdout      # the node nearest 0.5 m
 
 
 # ---------------------------------------------------------------------------------------------

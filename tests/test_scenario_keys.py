@@ -178,7 +178,7 @@ def cases(f: dict[str, str]) -> dict[str, tuple]:
         "DiscreteTrack.length": _with(_discrete, "track", "length", 90.0),
         "DiscreteTrack.rail_start": _with(_discrete, "track", "rail_start", -25.0),
         "DiscreteTrack.end_clearance": _with(_discrete, "track", "end_clearance", 12.0),
-        "DiscreteTrack.elements_per_span": _with(_discrete, "track", "elements_per_span", 4),
+        "DiscreteTrack.elements_per_span": _with(_discrete, "track", "elements_per_span", 6),
         "DiscreteTrack.loss_reference_frequency": _with(_discrete, "track", "loss_reference_frequency", 300.0),
         "DiscreteTrack.contact_coupling": _with(_discrete, "track", "contact_coupling", "implicit"),
         "Slab.damping": _with(_slab, "slab", "damping", 2e6),

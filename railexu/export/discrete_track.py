@@ -116,10 +116,8 @@ def write_discrete_track_outputs(track: DiscreteTrack, out_dir: str | Path, *,
     report = {
         "discrete_track": {**asdict(track), "length_m": track.length},
         "pinned_pinned_frequency_Hz": pinned_pinned,
-        "over_sleeper_position_m": r["over_sleeper_position_m"] + track.rail_start if track.rail_start is not None
-        else r["over_sleeper_position_m"],
-        "midspan_position_m": r["midspan_position_m"] + track.rail_start if track.rail_start is not None
-        else r["midspan_position_m"],
+        "over_sleeper_position_m": round(r["over_sleeper_position_m"] + (track.rail_start or 0.0), 9),
+        "midspan_position_m": round(r["midspan_position_m"] + (track.rail_start or 0.0), 9),
         "frequency_range_Hz": [float(frequency[0]), float(frequency[-1])],
         "max_difference_over_sleeper_dB": _db(r["over_sleeper"], r["periodic_over_sleeper"]),
         "max_difference_midspan_dB": _db(r["midspan"], r["periodic_midspan"]),

@@ -170,6 +170,13 @@ class DiscreteTrackItems:
         return self.layout.locate(beam_node)
 
 
+def _sparse_settings() -> exu.SimulationSettings:
+    """Settings with the sparse linear solver (for ComputeLinearizedSystem of a rail of 1e3 DOF)."""
+    settings = exu.SimulationSettings()
+    settings.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    return settings
+
+
 def _matrix(a) -> exu.MatrixContainer:
     container = exu.MatrixContainer()
     container.SetWithSparseMatrix(a.tocsr())
@@ -321,7 +328,7 @@ def model_receptance(mbs, items: DiscreteTrackItems, frequency, force_position: 
     """
     import scipy.sparse as sp
 
-    m, k, d = mbs.ComputeLinearizedSystem()
+    m, k, d = mbs.ComputeLinearizedSystem(_sparse_settings())
     m, k, d = sp.csc_matrix(m), sp.csc_matrix(k), sp.csc_matrix(d)
     h = items.mesh.element_length
 
@@ -415,7 +422,7 @@ def point_receptances(mbs, items: DiscreteTrackItems, frequency, positions) -> n
     """
     import scipy.sparse as sp
 
-    m, k, d = mbs.ComputeLinearizedSystem()
+    m, k, d = mbs.ComputeLinearizedSystem(_sparse_settings())
     m, k, d = sp.csc_matrix(m), sp.csc_matrix(k), sp.csc_matrix(d)
     h = items.mesh.element_length
 
