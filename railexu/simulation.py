@@ -245,7 +245,8 @@ def wheel_profiles(scenario: Scenario, track: TwoDofTrack) -> list[ProfileSignal
 def build(mbs, scenario: Scenario, contact_model: str, *, track: TwoDofTrack | None = None,
           profiles: list[ProfileSignal] | None = None) -> ModelItems:
     """Build the model of ``scenario`` into the caller's ``mbs`` (not assembled); see
-    :func:`railexu.model.build_model` for what it adds and returns."""
+    :func:`railexu.model.build_model` for what it adds and returns, and, on a discrete track,
+    :func:`railexu.model.discrete_train.add_train_on_discrete_track` (the whole train on the one rail)."""
     track = track or resolve_track(scenario)
     profiles = profiles or wheel_profiles(scenario, track)
     if isinstance(track, DiscreteTrack):

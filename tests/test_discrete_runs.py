@@ -221,13 +221,15 @@ def test_a_perfect_wheel_run_through_railexu_run_shows_the_sleeper_passing_frequ
         assert spectrum[near].max() > 10.0 * background, harmonic
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["track_discrete"]["sleeper_passing_frequency_Hz"] == pytest.approx(line)
+    assert summary["track_discrete"]["contact_coupling_used"] == "implicit"     # "auto" at 1e-4 s
 
 
 @pytest.mark.slow
 def test_the_discrete_default_scenario_runs_through_the_cli(tmp_path):
     path = tmp_path / "discrete.toml"
     # the global model on the discrete track, shortened: the flat (1.0 m rolled) hits at 36 ms
-    path.write_text(scenario_text(duration="0.05", step="5e-5", position="0.5"))
+    # (at 1e-5 s: "auto" predicts the contact forces)
+    path.write_text(scenario_text(duration="0.045", step="1e-5", position="0.5"))
     done = railexu("run", str(path), "--out", str(tmp_path / "out"), cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     for model in ("nonlinear", "linear"):
@@ -238,6 +240,7 @@ def test_the_discrete_default_scenario_runs_through_the_cli(tmp_path):
                           "sleeper_velocity_m_s", "sleeper_displacement_m"]
         summary = json.loads((folder / "summary.json").read_text())
         assert summary["receiver_source"] == "discrete track sensors (no convolution)"
+        assert summary["track_discrete"]["contact_coupling_used"] == "predicted"
         # the sensors sit on the beam node nearest 0.5 m: within half an element (0.15 m / 2)
         assert summary["receiver_position_m"] == pytest.approx(0.5, abs=0.075 + 1e-9)
         assert summary["max_contact_force_N"] > 2 * summary["static_contact_force_N"]     # the flat's impact

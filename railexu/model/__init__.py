@@ -6,7 +6,9 @@
   its :class:`~railexu.model.track.MarkerContactPoint`;
 - :mod:`railexu.model.contact`: the Hertz contact law (nonlinear, linearised) as a symbolic
   expression;
-- :mod:`railexu.model.train`: a train on per-wheel 2-DOF tracks, wheel by wheel.
+- :mod:`railexu.model.train`: a train on per-wheel 2-DOF tracks, wheel by wheel;
+- :mod:`railexu.model.discrete_train`: the whole train on one discretely supported rail
+  (:mod:`railexu.model.discrete_track`), every wheel's contact moving along it.
 
 :func:`build_model` adds the scenario's train (its ``[train]``, or the paper's row of wheels),
 every wheel on its own 2-DOF track with its Hertz contact, all starting at the static equilibrium,

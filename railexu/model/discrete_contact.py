@@ -281,7 +281,7 @@ class DiscreteContactPoint:
         self.index = len(hub.wheels)
         item = hub.register(mbs, dict(label=wheel.label, node=int(wheel.node), coordinate=int(wheel.coordinate),
                                       position=self.position, speed=self.speed, x_min=x_min, x_max=x_max,
-                                      blocks=blocks, law=law, marker=int(wheel.marker),
+                                      blocks=blocks, law=law, force_law=force_law, marker=int(wheel.marker),
                                       static_approach=self.static_rail_displacement - wheel.static_displacement))
         return item, (expression, approach_var, time_var, law)
 

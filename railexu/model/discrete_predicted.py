@@ -10,9 +10,10 @@ about 0.35 ms per call for 1000 coordinates whatever the function does (measured
 :class:`PredictedContactHub` applies the same contact forces as ``LoadCoordinate`` items instead:
 per wheel one load on the wheel's coordinate (+F) and four on the DOFs of the beam element under
 it (-F N_k(x_i(t)), the element's Hermite shape functions): symbolic load user functions, evaluated
-in C++, of the time and of two ``exudyn.symbolic`` variables per wheel, the force F that the
-pre-step function sets every step and the element index it sets when the wheel enters the next
-element (whose markers the four rail loads then move to). Once per step,
+in C++, of the time and of two ``exudyn.symbolic`` variables per wheel, the approach u that the
+pre-step function sets every step (F = law(u, t), the symbolic contact law itself) and the element
+index it sets when the wheel enters the next element (whose markers the four rail loads then move
+to). Once per step,
 before Exudyn solves step n -> n+1 (the pre-step function is handed t_{n+1}), the force is the
 contact law of the approach at t_{n+1} predicted from the state at t_n by its Taylor series,
 ``q* = q + dt q_t + dt^2/2 q_tt``, ``u* = N(x_i(t_{n+1})) . q*_rail - y*_wheel``.
@@ -42,16 +43,17 @@ from railexu.model.discrete_rail import RailLayout, RailMesh
 esym = exu.symbolic
 
 
-def _wheel_load(force):
-    """The wheel's load user function (Exudyn's three arguments): the contact force variable, N."""
+def _wheel_load(law, approach):
+    """The wheel's load user function (Exudyn's three arguments): the contact force law of the
+    approach variable and the time, N."""
     def user(mbs, t, load):
-        return force
+        return law(approach, t)
     return user
 
 
-def _rail_load(force, element, k: int, wheel: dict, h: float):
+def _rail_load(law, approach, element, k: int, wheel: dict, h: float):
     """Load user function of DOF k (w0, theta0, w1, theta1) of the element under the wheel:
-    ``-F N_k(xi)``, xi = (x0 + V t) / h - element, evaluated in C++ at the load's time."""
+    ``-F(u, t) N_k(xi)``, xi = (x0 + V t) / h - element, evaluated in C++ at the load's time."""
     x0, speed = float(wheel["position"]), float(wheel["speed"])
 
     def user(mbs, t, load):
@@ -62,7 +64,7 @@ def _rail_load(force, element, k: int, wheel: dict, h: float):
                  esym.Real(h) * (xi - esym.Real(2.0) * x2 + x3),
                  esym.Real(3.0) * x2 - esym.Real(2.0) * x3,
                  esym.Real(h) * (x3 - x2)][k]
-        return -force * shape
+        return -law(approach, t) * shape
     return user
 
 
@@ -95,25 +97,28 @@ class PredictedContactHub(ContactHub):
             for dof in range(2 * e, 2 * e + 4):
                 self._marker(mbs, dof)
         e, _ = self.mesh.element_at(wheel["position"])
-        force = float(wheel["law"](wheel["static_approach"], 0.0))   # the force at t = 0 (static)
+        approach = float(wheel["static_approach"])              # the approach at t = 0 (static)
         recording = esym.GetRecording()
         esym.SetRecording(True)
         index = len(self.loads)
         name = f"discrete_contact_{id(self)}_{index}"
-        force_var = esym.Real(f"{name}_force", force)
+        approach_var = esym.Real(f"{name}_approach", approach)
         element_var = esym.Real(f"{name}_element", float(e))
         esym.SetRecording(recording)
         items, functions = [], []
+        law = wheel["force_law"]
         for k, marker in enumerate([wheel["marker"]] + [self.markers[2 * e + j] for j in range(4)]):
             load = mbs.AddLoad(LoadCoordinate(markerNumber=marker, load=0.0))
-            user = _wheel_load(force_var) if k == 0 else _rail_load(force_var, element_var, k - 1, wheel, h)
+            user = _wheel_load(law, approach_var) if k == 0 else _rail_load(law, approach_var, element_var, k - 1,
+                                                                              wheel, h)
             function = CreateSymbolicUserFunction(mbs, user, "loadUserFunction", load)
             mbs.SetLoadParameter(load, "loadUserFunction", function)
             items.append(load)
             functions.append(function)
+        self._mbs = mbs
         self.wheels.append(wheel)
-        self.loads.append(dict(items=items, force_var=force_var, element_var=element_var, functions=functions, element=e,
-                               force=force, approach=float(wheel["static_approach"])))
+        self.loads.append(dict(items=items, approach_var=approach_var, element_var=element_var, functions=functions,
+                               element=e, approach=approach))
         self._fast.append((float(wheel["position"]), float(wheel["speed"]), index, wheel["law"],
                            float(wheel["x_min"]), float(wheel["x_max"]), wheel["label"]))
         self._local_list = [2 * n for n in range(self.mesh.nodes)]   # beam node -> its w in global_indices
@@ -140,13 +145,15 @@ class PredictedContactHub(ContactHub):
         return self._global
 
     def contact_values(self, index: int, approach: float, t: float) -> tuple[float, float]:
-        """(contact force N, approach m) of wheel ``index`` as applied during the step ending at t."""
+        """(contact force N, approach m) of wheel ``index`` as applied in the step ending at t (the
+        force: the wheel load's value, evaluated by Exudyn)."""
         state = self.loads[index]
-        return state["force"], state["approach"]
+        return float(self._mbs.GetLoadValues(state["items"][0])), state["approach"]
 
     def sensor_values(self, mbs, t: float) -> tuple[list, list]:
         """(approach m, contact force N) of every wheel as applied in the step ending at t."""
-        return [s["approach"] for s in self.loads], [s["force"] for s in self.loads]
+        return ([s["approach"] for s in self.loads],
+                [float(mbs.GetLoadValues(s["items"][0])) for s in self.loads])
 
     def pre_step(self, mbs, t: float) -> bool:
         """Predict every wheel's approach at t (the end of the step) and set its loads."""
@@ -162,7 +169,7 @@ class PredictedContactHub(ContactHub):
             v = mbs.systemData.GetODE2Coordinates_t()
         a = mbs.systemData.GetODE2Coordinates_tt()
         h, last, half = self.mesh.element_length, self.mesh.elements - 1, 0.5 * dt * dt
-        for (x0, speed, yc, law, x_min, x_max, label), state in zip(self._fast, self.loads):
+        for (x0, speed, yc, _law, x_min, x_max, label), state in zip(self._fast, self.loads):
             x = x0 + speed * t
             if x < x_min - 1e-9 or x > x_max + 1e-9:
                 raise RuntimeError(f"wheel {label!r} at x = {x:.3f} m has left its contact path "
@@ -184,7 +191,6 @@ class PredictedContactHub(ContactHub):
                 u += n * (q[g] + dt * v[g] + half * a[g])
             g = ltg[yc]
             u -= q[g] + dt * v[g] + half * a[g]
-            force = law(u, t)
-            state["force"], state["approach"] = force, u
-            state["force_var"].SetValue(force)
+            state["approach"] = u
+            state["approach_var"].SetValue(u)
         return True

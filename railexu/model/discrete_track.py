@@ -17,8 +17,13 @@ What is built
   ``x_i(t) = x_i(0) + V t``: the approach ``u = N . q_rail - y_wheel``, the contact force
   ``F = law(u, t)`` (the symbolic law handed to ``add_connector``, evaluated through its own
   symbolic variables), ``+F`` on the wheel and ``-F N`` on the rail DOFs; its Jacobian user function
-  returns the exact contact stiffness ``F'(u) g g^T`` as sparse triplets. Contact force and approach
-  of each wheel are sensor user functions (one state evaluation per step, cached for all wheels).
+  returns the exact contact stiffness ``F'(u) g g^T`` as sparse triplets (``contact_coupling =
+  "implicit"``, :class:`~railexu.model.discrete_contact.ContactHub`). With ``"predicted"``
+  (:class:`~railexu.model.discrete_predicted.PredictedContactHub`) the same forces are
+  ``LoadCoordinate`` items set once per step from the predicted state instead: several times
+  faster on a long rail, for steps of about 1e-5 s. Contact force and approach of each wheel are
+  sensor user functions (one state evaluation per step, cached for all wheels), or one sensor of
+  every wheel's histories (``ContactHub.add_wheel_sensor``, what railexu runs use).
 
 Why beam elements and not a modal rail
 --------------------------------------
