@@ -24,7 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from railexu.model.rail_elements import deflection_shapes, element_matrices, shear_parameter
-from railexu.track.discrete import DiscreteTrack
+from railexu.scenario import DiscreteTrack
 
 
 @dataclass(frozen=True)

@@ -17,8 +17,13 @@ What is built
   ``x_i(t) = x_i(0) + V t``: the approach ``u = N . q_rail - y_wheel``, the contact force
   ``F = law(u, t)`` (the symbolic law handed to ``add_connector``, evaluated through its own
   symbolic variables), ``+F`` on the wheel and ``-F N`` on the rail DOFs; its Jacobian user function
-  returns the exact contact stiffness ``F'(u) g g^T`` as sparse triplets. Contact force and approach
-  of each wheel are sensor user functions (one state evaluation per step, cached for all wheels).
+  returns the exact contact stiffness ``F'(u) g g^T`` as sparse triplets (``contact_coupling =
+  "implicit"``, :class:`~railexu.model.discrete_contact.ContactHub`). With ``"predicted"``
+  (:class:`~railexu.model.discrete_predicted.PredictedContactHub`) the same forces are
+  ``LoadCoordinate`` items set once per step from the predicted state instead: several times
+  faster on a long rail, for steps of about 1e-5 s. Contact force and approach of each wheel are
+  sensor user functions (one state evaluation per step, cached for all wheels), or one sensor of
+  every wheel's histories (``ContactHub.add_wheel_sensor``, what railexu runs use).
 
 Why beam elements and not a modal rail
 --------------------------------------
@@ -83,7 +88,7 @@ from railexu.model.discrete_rail import (
     rail_mesh,
     system_matrices,
 )
-from railexu.track.discrete import DiscreteTrack
+from railexu.scenario import DiscreteTrack
 
 _OUT = exu.OutputVariableType
 esym = exu.symbolic
@@ -170,6 +175,13 @@ class DiscreteTrackItems:
         return self.layout.locate(beam_node)
 
 
+def _sparse_settings() -> exu.SimulationSettings:
+    """Settings with the sparse linear solver (for ComputeLinearizedSystem of a rail of 1e3 DOF)."""
+    settings = exu.SimulationSettings()
+    settings.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    return settings
+
+
 def _matrix(a) -> exu.MatrixContainer:
     container = exu.MatrixContainer()
     container.SetWithSparseMatrix(a.tocsr())
@@ -178,7 +190,8 @@ def _matrix(a) -> exu.MatrixContainer:
 
 def add_discrete_track(mbs, track: DiscreteTrack, *, ground_marker: int, gravity: float,
                        wheels: Sequence[Any] = (), speed: float = 0.0, receiver_position: float | None = None,
-                       travel: float | None = None, end_clearance: float = 3.0) -> DiscreteTrackItems:
+                       travel: float | None = None, end_clearance: float = 3.0,
+                       contact_coupling: str = "implicit") -> DiscreteTrackItems:
     """Add the discretely supported rail, its sleepers, one contact point per wheel and the receiver sensors.
 
     Parameters
@@ -204,6 +217,11 @@ def add_discrete_track(mbs, track: DiscreteTrack, *, ground_marker: int, gravity
         to ``end_clearance`` from the far end).
     end_clearance : float
         Least distance of a wheel or the receiver from a rail end, m.
+    contact_coupling : str
+        ``"implicit"``: the contacts are one ``ObjectGenericODE2`` in the Newton iteration
+        (:class:`~railexu.model.discrete_contact.ContactHub`); ``"predicted"``: loads set once per
+        step from the predicted state (:class:`~railexu.model.discrete_predicted.PredictedContactHub`,
+        several times faster on long rails, for steps of about 1e-5 s).
 
     Returns
     -------
@@ -265,7 +283,14 @@ def add_discrete_track(mbs, track: DiscreteTrack, *, ground_marker: int, gravity
             loads.append(mbs.AddLoad(LoadCoordinate(markerNumber=marker, load=-track.sleeper_mass * gravity)))
         sleeper_nodes.append(node)
     contact_points = []
-    hub = ContactHub(mesh, layout)
+    if contact_coupling == "implicit":
+        hub = ContactHub(mesh, layout)
+    elif contact_coupling == "predicted":
+        from railexu.model.discrete_predicted import PredictedContactHub
+
+        hub = PredictedContactHub(mesh, layout)
+    else:
+        raise ValueError(f"contact_coupling must be 'implicit' or 'predicted', not {contact_coupling!r}")
     for w in wheels:
         e, xi = mesh.element_at(w.position)
         static_w = float(hermite(xi, h, mesh.shear_parameter) @ static[2 * e:2 * e + 4])
@@ -308,7 +333,7 @@ def model_receptance(mbs, items: DiscreteTrackItems, frequency, force_position: 
     """
     import scipy.sparse as sp
 
-    m, k, d = mbs.ComputeLinearizedSystem()
+    m, k, d = mbs.ComputeLinearizedSystem(_sparse_settings())
     m, k, d = sp.csc_matrix(m), sp.csc_matrix(k), sp.csc_matrix(d)
     h = items.mesh.element_length
 
@@ -325,4 +350,97 @@ def model_receptance(mbs, items: DiscreteTrackItems, frequency, force_position: 
         rhs[f_dof] = 1.0
         x = spla.spsolve((k + 1j * omega * d - omega**2 * m).tocsc(), rhs)
         out.append(x[r_dofs])
+    return np.array(out)
+
+
+@dataclass(kw_only=True)
+class BuiltReceptance:
+    """Point receptances of the built Exudyn track at mid-rail (see :func:`built_track_receptance`).
+
+    Attributes
+    ----------
+    frequency : ndarray
+        Hz.
+    over_sleeper, midspan : ndarray
+        Complex point receptance over a sleeper and at the midspan beside it, m/N (displacement in
+        the direction of the force).
+    over_sleeper_position, midspan_position : float
+        Where, in the rail's coordinate (0 at its start), m.
+    """
+
+    frequency: np.ndarray
+    over_sleeper: np.ndarray
+    midspan: np.ndarray
+    over_sleeper_position: float
+    midspan_position: float
+
+
+def built_track_receptance(track: DiscreteTrack, frequency) -> BuiltReceptance:
+    """Build ``track`` alone in a fresh Exudyn system (no wheels, no gravity), assemble it and take
+    its point receptances over the sleeper nearest mid-rail and at the midspan before it from the
+    linearised system (:func:`model_receptance`).
+
+    Parameters
+    ----------
+    track : DiscreteTrack
+        The track (``sleepers`` set).
+    frequency : array_like
+        Hz.
+    """
+    from exudyn.itemInterface import NodePointGround
+
+    d = track.sleeper_spacing
+    midspan = (track.sleepers // 2) * d               # sleepers at (n + 1/2) d: midspans at n d
+    over_sleeper = midspan + 0.5 * d
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
+    marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+    items = add_discrete_track(mbs, track, ground_marker=marker, gravity=0.0, receiver_position=midspan,
+                               end_clearance=0.0)
+    mbs.Assemble()
+    frequency = np.atleast_1d(np.asarray(frequency, dtype=float))
+    point = point_receptances(mbs, items, frequency, [over_sleeper, midspan])
+    return BuiltReceptance(frequency=frequency, over_sleeper=point[:, 0], midspan=point[:, 1],
+                           over_sleeper_position=over_sleeper, midspan_position=midspan)
+
+
+def point_receptances(mbs, items: DiscreteTrackItems, frequency, positions) -> np.ndarray:
+    """Point receptances at several positions (m, on beam nodes) of the built, assembled track, one
+    sparse LU factorisation per frequency for all of them (as :func:`model_receptance`), m/N.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        The assembled system.
+    items : DiscreteTrackItems
+        What :func:`add_discrete_track` added.
+    frequency : array_like
+        Hz.
+    positions : sequence of float
+        Rail positions, m.
+
+    Returns
+    -------
+    ndarray
+        Complex, shape ``(len(frequency), len(positions))``.
+    """
+    import scipy.sparse as sp
+
+    m, k, d = mbs.ComputeLinearizedSystem(_sparse_settings())
+    m, k, d = sp.csc_matrix(m), sp.csc_matrix(k), sp.csc_matrix(d)
+    h = items.mesh.element_length
+
+    def dof(x):
+        block, c = items.rail_coordinate(int(round(x / h)))
+        return mbs.GetNodeODE2Index(block) + c
+
+    dofs = [dof(x) for x in positions]
+    rhs = np.zeros((k.shape[0], len(dofs)), dtype=complex)
+    rhs[dofs, np.arange(len(dofs))] = 1.0
+    out = []
+    for f in np.atleast_1d(frequency):
+        omega = 2.0 * np.pi * f
+        lu = spla.splu((k + 1j * omega * d - omega**2 * m).tocsc())
+        out.append(lu.solve(rhs)[dofs, np.arange(len(dofs))])
     return np.array(out)
