@@ -85,7 +85,8 @@ defaults: dict[str, object] = {
     "analysis.running_rms_time": 1.0,  # s, ISO 2631-1 running RMS, linear integration time tau
     "analysis.fast_time_constant": 0.125,  # s, exponential 'fast' time weighting (IEC 61672-1 F)
     "analysis.psd_segment_duration": 0.1,  # s, Welch segment (10 Hz lines), Hann, 50 % overlap
-    "output.sample_rate": 20000.0,  # Hz, stored time histories (decimated from the solver step)
+    "output.sample_rate": 20000.0,  # Hz, stored time histories: at least this (decimated from the solver rate)
+    "output.format": "csv",  # "csv" (a file per wheel) or "hdf5" (one histories.h5 per run)
     "output.stopband_attenuation": 80.0,  # dB, anti-alias FIR of the decimation, from f_out/2
     "output.significant_digits": 6,  # numbers in summary.json
 }

@@ -79,7 +79,8 @@ def test_single_model_run_writes_its_files_directly(tmp_path):
     assert done.returncode == 0, done.stderr
     summary = json.loads((tmp_path / "single" / "summary.json").read_text())
     assert summary["time_out_of_contact_s"] == 0.0
-    assert len((tmp_path / "single" / "time_history.csv").read_text().splitlines()) == 1 + 1001
+    # 0.01 s at the 1e-5 s step stored at the default 20 kHz: 201 rows after the header
+    assert len((tmp_path / "single" / "time_history.csv").read_text().splitlines()) == 1 + 201
 
 
 @pytest.mark.parametrize("edit,expected", [

@@ -250,7 +250,7 @@ def test_a_railexu_folder_is_replaced_only_with_overwrite(tmp_path, monkeypatch,
     short_scenario(tmp_path, duration=0.01)
     assert main(["run", "scenario.toml", "--out", "results", "--overwrite"]) == 0
     lines = (tmp_path / "results" / "time_history.csv").read_text().splitlines()
-    assert len(lines) == 1 + 1001  # the new run's 0.01 s at 1e-5 s, not the old one's 0.005 s
+    assert len(lines) == 1 + 201  # the new run's 0.01 s stored at 20 kHz, not the old one's 0.005 s
     assert leftovers(tmp_path) == []
 
 

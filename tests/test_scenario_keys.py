@@ -227,6 +227,9 @@ def cases(f: dict[str, str]) -> dict[str, tuple]:
             {"vehicle": 1, "axle": 2, "profile": {"kind": "flat", "depth": 1e-3, "length": 0.05}}]),
         "Receiver.position": (lambda d: {**_continuous(d), "receiver": {"position": 5.0}},
                               lambda d: {**_continuous(d), "receiver": {"position": 6.0}}),
+        "Output.sample_rate": _with(_two_dof, "output", "sample_rate", 50000.0),
+        "Output.channels": _with(_two_dof, "output", "channels", ["contact_force"]),
+        "Output.format": _with(_two_dof, "output", "format", "hdf5"),
     }
 
 
@@ -255,7 +258,7 @@ def test_every_accepted_key_changes_the_parsed_scenario(name, tmp_path, default_
 
 def test_scenario_sections_are_the_scenario_dataclass_fields():
     assert list(section_classes()) == ["vehicle", "track", "train", "slab", "contact", "profile", "solver",
-                                       "bogie", "receiver"]
+                                       "bogie", "receiver", "output"]
 
 
 def test_wheel_radius_in_contact_is_refused_and_pointed_to_vehicle(default_data):

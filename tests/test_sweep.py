@@ -18,6 +18,7 @@ import pytest
 from railexu.cli import main
 from railexu.defaults import harmonic_scenario_path
 from railexu.errors import ScenarioError
+from railexu.post.rounding import round_significant
 from railexu.study import METRICS, load_study, parse_study
 from railexu.sweep import JOURNAL, run_study
 from tests.conftest import toml_text
@@ -292,8 +293,9 @@ def test_keep_cases_both_models_and_string_values(tmp_path):
     assert main(["sweep", str(tmp_path / "study.toml"), "--out", str(out), "--keep-cases"]) == 0
     both, nonlinear = read_csv(out / "results.csv")
     summary = json.loads((out / "cases" / "case-0000" / "summary.json").read_text())
-    assert float(both["nonlinear.max_contact_force_N"]) == summary["nonlinear"]["max_contact_force_N"]
-    assert float(both["linear.time_in_tension_s"]) == summary["linear"]["time_in_tension_s"]
+    # summary.json holds the same numbers rounded to six significant digits (post.rounding)
+    assert round_significant(float(both["nonlinear.max_contact_force_N"])) == summary["nonlinear"]["max_contact_force_N"]
+    assert round_significant(float(both["linear.time_in_tension_s"])) == summary["linear"]["time_in_tension_s"]
     assert both["time_out_of_contact_s"] == ""  # two models: only the prefixed names
     assert nonlinear["linear.time_in_tension_s"] == "" and nonlinear["time_out_of_contact_s"] == "0.0"
     assert (out / "cases" / "case-0001" / "time_history.csv").is_file()

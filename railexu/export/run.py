@@ -6,19 +6,16 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-import exudyn as exu
-
-import railexu
 from railexu.export.figures import bodies_figure, contact_force_figure, wheel_forces_figure
 from railexu.export.folder import atomic_folder
+from railexu.export.histories import StoredRate, history_stem, stored_rate, stored_view, write_csv_histories
+from railexu.export.metadata import run_metadata, versions
 from railexu.export.receiver import (receiver_spectrum_figure, receiver_velocity_figure,
                                      write_receiver_spectrum, write_receiver_velocity)
-from railexu.export.tables import write_bodies, write_json, write_time_history
+from railexu.export.tables import write_bodies, write_summary_json
 
-
-def versions() -> dict[str, str]:
-    """railexu and exudyn versions, for every summary."""
-    return {"railexu": railexu.__version__, "exudyn": exu.config.Version()}
+#: The HDF5 file of a run with ``[output] format = "hdf5"`` (at the top of its folder).
+HDF5_NAME = "histories.h5"
 
 
 def summary(outcome, model: str) -> dict[str, Any]:
@@ -33,8 +30,20 @@ def summary(outcome, model: str) -> dict[str, Any]:
         "profile": ([p.info for p in result.profiles] if len(result.profiles) > 1
                     else result.profiles[0].info),
         "scenario": outcome.scenario.to_dict(),
+        "stored_histories": stored_histories_summary(outcome, model),
         "versions": versions(),
+        "metadata": run_metadata(outcome.scenario),
     }
+
+
+def stored_histories_summary(outcome, model: str, rate: StoredRate | None = None) -> dict[str, Any]:
+    """What the run stored of its time histories (format, rate, channels, filter) and where."""
+    scenario = outcome.scenario
+    rate = rate or stored_rate(outcome.results[model], scenario.output)
+    return {"format": scenario.output.format, "sample_rate_Hz": rate.rate_Hz,
+            "solver_rate_Hz": rate.solver_rate_Hz, "decimation_factor": rate.factor,
+            "channels": scenario.output.channels_for(scenario.support), "decimation": rate.note,
+            "metrics": "computed from the full-rate signals of the solver, whatever is stored"}
 
 
 def contact_patch_summary(scenario, static_force: float) -> dict[str, Any]:
@@ -60,30 +69,58 @@ def contact_patch_summary(scenario, static_force: float) -> dict[str, Any]:
 def time_history_name(scenario, index: int, wheel) -> str:
     """The time-history file of wheel ``index``: ``time_history.csv``, ``time_history_wheel2.csv``,
     ... in the paper's case; ``time_history_vehicle1_axle2.csv`` (its label) for a ``[train]``."""
-    if scenario.train is not None:
-        return "time_history_" + wheel.label.replace("vehicle ", "vehicle").replace(" axle ", "_axle") + ".csv"
-    return "time_history.csv" if index == 0 else f"time_history_wheel{index + 1}.csv"
+    return history_stem(scenario, index, wheel) + ".csv"
 
 
-def write_model_folder(outcome, model: str, folder: Path) -> list[Path]:
-    """One contact model's files: time_history.csv (+ one per further wheel), summary.json,
-    contact_force.png, and with a receiver receiver_velocity.csv and receiver_spectrum.csv/.png."""
+def write_model_folder(outcome, model: str, folder: Path, view=None) -> list[Path]:
+    """One contact model's files: summary.json, contact_force.png, with ``[output] format = "csv"``
+    time_history.csv (+ one per further wheel), and with a receiver receiver_spectrum.csv/.png
+    (and receiver_velocity.csv in CSV format). ``view``: the result at the stored rate
+    (:func:`railexu.export.histories.stored_view`; made here when not given): the stored histories
+    and the figures come from it, summary.json from the full-rate result."""
     result = outcome.results[model]
+    csv = outcome.scenario.output.format == "csv"
+    rate = stored_rate(result, outcome.scenario.output)
+    view = view if view is not None else stored_view(result, rate)
     folder.mkdir(parents=True, exist_ok=True)
-    paths = [write_time_history(folder / time_history_name(outcome.scenario, i, wheel), result.time, wheel)
-             for i, wheel in enumerate(result.wheels)]
+    paths = write_csv_histories(view, outcome.scenario, folder) if csv else []
     if result.bodies:
-        paths.append(write_bodies(folder / "bodies.csv", result))
-        paths += bodies_figure(result, folder / "bodies.png")
-    paths.append(write_json(folder / "summary.json", summary(outcome, model)))
-    paths += contact_force_figure({model: result}, folder / "contact_force.png")
+        if csv:
+            paths.append(write_bodies(folder / "bodies.csv", view))
+        paths += bodies_figure(view, folder / "bodies.png")
+    paths.append(write_summary_json(folder / "summary.json", summary(outcome, model)))
+    paths += contact_force_figure({model: view}, folder / "contact_force.png")
     if len(result.wheels) > 1:
-        paths += wheel_forces_figure(result, folder / "contact_force_wheels.png")
+        paths += wheel_forces_figure(view, folder / "contact_force_wheels.png")
     if model in outcome.receiver:
-        paths.append(write_receiver_velocity(outcome.receiver[model], folder / "receiver_velocity.csv"))
+        if csv:
+            paths.append(write_receiver_velocity(outcome.receiver[model], folder / "receiver_velocity.csv"))
         paths.append(write_receiver_spectrum(outcome.spectra[model], folder / "receiver_spectrum.csv"))
         paths += receiver_spectrum_figure({model: outcome.spectra[model]}, folder / "receiver_spectrum.png")
     return paths
+
+
+def stored_views(outcome) -> dict[str, Any]:
+    """Per contact model, the result at the stored rate (:func:`railexu.export.histories.stored_view`)."""
+    return {model: stored_view(result, stored_rate(result, outcome.scenario.output))
+            for model, result in outcome.results.items()}
+
+
+def write_hdf5(outcome, views: dict[str, Any], path: Path) -> Path:
+    """``histories.h5`` of the run (:mod:`railexu.export.hdf5`): every model, wheel and channel at
+    the stored rate, the receiver velocities, and the run's metadata as file attributes."""
+    from railexu.export.hdf5 import write_histories_hdf5
+    from railexu.post.rounding import json_ready
+
+    first = next(iter(outcome.results.values()))
+    rate = stored_rate(first, outcome.scenario.output)
+    meta = run_metadata(outcome.scenario)
+    attributes = {"railexu_version": versions()["railexu"], "created_utc": meta["time_utc"],
+                  "sample_rate_Hz": rate.rate_Hz, "solver_rate_Hz": rate.solver_rate_Hz,
+                  "decimation_factor": rate.factor, "decimation": rate.note,
+                  "command": meta["command_line"], "scenario_sha256": meta["scenario_sha256"] or "",
+                  "versions": versions(), "scenario": json_ready(outcome.scenario.to_dict())}
+    return write_histories_hdf5(path, outcome.scenario, views, outcome.receiver, attributes)
 
 
 def write_run(outcome, out_dir: str | Path, *, overwrite: bool = False) -> Path:
@@ -99,20 +136,24 @@ def write_run(outcome, out_dir: str | Path, *, overwrite: bool = False) -> Path:
     """
     with atomic_folder(out_dir, "run", overwrite=overwrite) as work:
         models = list(outcome.results)
+        views = stored_views(outcome)
+        if outcome.scenario.output.format == "hdf5":
+            write_hdf5(outcome, views, work / HDF5_NAME)
         if len(models) == 1:
-            write_model_folder(outcome, models[0], work)
+            write_model_folder(outcome, models[0], work, views[models[0]])
             if outcome.receiver:
                 receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png")
         else:
             for model in models:
-                write_model_folder(outcome, model, work / model)
-            contact_force_figure(outcome.results, work / "contact_force.png")
+                write_model_folder(outcome, model, work / model, views[model])
+            contact_force_figure(views, work / "contact_force.png")
             if outcome.receiver:
                 receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png")
                 receiver_spectrum_figure(outcome.spectra, work / "receiver_spectrum.png")
-            write_json(work / "summary.json", {"contact_models": models,
-                                               **{m: outcome.metrics(m) for m in models},
-                                               "versions": versions()})
+            write_summary_json(work / "summary.json", {"contact_models": models,
+                                                       **{m: outcome.metrics(m) for m in models},
+                                                       "versions": versions(),
+                                                       "metadata": run_metadata(outcome.scenario)})
         if outcome.fit is not None:
             from railexu.export.track import write_track_outputs
 

@@ -67,6 +67,15 @@ def write_json(path: Path, data: dict[str, Any]) -> Path:
     return path
 
 
+def write_summary_json(path: Path, data: dict[str, Any]) -> Path:
+    """Write a summary as indented JSON, numbers rounded to what the model resolves
+    (:func:`railexu.post.rounding.json_ready`: six significant digits, no 0.011250000000000001)."""
+    from railexu.post.rounding import json_ready
+
+    path.write_text(json.dumps(json_ready(data), indent=2) + "\n")
+    return path
+
+
 def write_bodies(path: Path, result) -> Path:
     """bodies.csv: ``time_s`` and every vehicle body history of ``result.bodies``, each column named
     by its quantity and unit (``vehicle 1 carbody bounce (m)``)."""

@@ -17,6 +17,7 @@ import numpy as np
 
 from railexu.defaults import defaults
 from railexu.errors import ScenarioError
+from railexu.scenario.output import parse_output
 from railexu.scenario.train import parse_train
 from railexu.scenario.reader import _Table, read_toml
 from railexu.scenario.sections import (COMPONENTS, WheelRow, Contact, ContinuousTrack, CorrugationComponent,
@@ -81,7 +82,7 @@ def parse_scenario(data: dict[str, Any], base: Path | str = ".") -> Scenario:
     receiver = _receiver(data.get("receiver"), continuous)
     return Scenario(vehicle=vehicle, train=train, track=track, continuous_track=continuous, support=support,
                     slab=slab, contact=contact, profile=profile, solver=solver, bogie=bogie,
-                    receiver=receiver)
+                    receiver=receiver, output=parse_output(data.get("output"), solver.step, support))
 
 
 def _solver(table: Any) -> Solver:

@@ -29,6 +29,7 @@ from railexu.scenario.components import (COMPONENTS, CorrugationComponent, FlatC
                                          HarmonicComponent, MeasuredComponent, Profile, ProfileComponent,
                                          RandomComponent, SampledComponent)
 from railexu.scenario.keys import default_of, from_defaults, input_keys  # noqa: F401
+from railexu.scenario.output import Output
 
 
 @dataclass(kw_only=True)
@@ -330,6 +331,7 @@ class Scenario:
     solver: Solver
     bogie: WheelRow = field(default_factory=WheelRow)
     receiver: Receiver | None = None
+    output: Output = field(default_factory=Output)
     source: Path | None = field(default=None, metadata={"section": None})
 
     @property
