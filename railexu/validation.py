@@ -65,9 +65,11 @@ class Check:
 
 
 def default_case_folder() -> Path:
-    """``validation/`` of the source tree this railexu comes from, else of the working folder."""
-    here = Path(__file__).resolve().parents[1] / "validation"
-    return here if here.is_dir() else Path.cwd() / "validation"
+    """The validation cases: the installed package's copy, else ``validation/`` of the source tree
+    this railexu comes from, else of the working folder (:func:`railexu.shipped.shipped_folder`)."""
+    from railexu.shipped import shipped_folder
+
+    return shipped_folder("validation")
 
 
 def case_modules(folder: Path | None = None, fast_only: bool = False) -> list[ModuleType]:

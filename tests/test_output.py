@@ -167,11 +167,56 @@ def test_hdf5_holds_every_model_wheel_and_channel_with_units_and_the_csv_values(
                 header, table = read_csv(tmp_path / "csv" / model / f"{name}.csv")
                 wheel = g[f"wheel{w + 1}"]
                 assert wheel.attrs["label"] and wheel.attrs["wheel_index"] == w + 1
-                assert list(wheel) == [c for c in DEFAULT_CHANNELS if c != "slab_power"]
-                for channel in wheel:
+                assert list(wheel) == ["time"] + [c for c in DEFAULT_CHANNELS if c != "slab_power"]
+                assert wheel["time"] == g["time"]  # a hard link: the same dataset
+                for channel in list(wheel)[1:]:
                     column, unit, _ = CHANNELS[channel]
                     assert wheel[channel].attrs["units"] == unit
                     # the CSV keeps 10 significant digits of the same numbers
                     np.testing.assert_allclose(wheel[channel][:], table[:, header.index(column)],
                                                rtol=1e-9, atol=1e-9 * np.abs(table[:, header.index(column)]).max())
-                    assert wheel[channel].dims[0][0].name == g["time"].name  # the time is its dimension scale
+                    assert wheel[channel].dims[0][0] == g["time"]  # the time is its dimension scale
+
+
+def test_xarray_reads_a_wheel_group_with_its_time_as_coordinate(nonlinear_data, tmp_path):
+    xr = pytest.importorskip("xarray")
+    pytest.importorskip("h5netcdf")
+    outcome = run_scenario(scenario(nonlinear_data, format="hdf5"))
+    write_run(outcome, tmp_path / "out")
+    with xr.open_dataset(tmp_path / "out" / "histories.h5", group="nonlinear/wheel1", engine="h5netcdf") as ds:
+        np.testing.assert_allclose(ds["time"].values, outcome.results["nonlinear"].time[::5], rtol=0, atol=1e-12)
+        assert ds["contact_force"].dims == ("time",) and ds["contact_force"].attrs["units"] == "N"
+        assert float(ds["contact_force"].max()) == pytest.approx(outcome.results["nonlinear"].contact_force.max(),
+                                                                 rel=1e-3)
+
+
+def test_figures_false_writes_the_tables_and_no_figure(short_data, tmp_path):
+    write_run(run_scenario(scenario(short_data, figures=False)), tmp_path / "out")
+    written = sorted(p.relative_to(tmp_path / "out").as_posix() for p in (tmp_path / "out").rglob("*") if p.is_file())
+    assert not [p for p in written if p.endswith(".png")]
+    assert "nonlinear/summary.json" in written and "linear/time_history.csv" in written
+
+
+def test_figures_must_be_true_or_false(default_data):
+    with pytest.raises(ScenarioError, match=r"\[output\] figures = 1: true or false"):
+        scenario(default_data, figures=1)
+
+
+def test_a_trains_wheels_and_bodies_are_named_in_the_hdf5_file(default_data, tmp_path):
+    h5py = pytest.importorskip("h5py")
+    data = copy.deepcopy(default_data)
+    del data["vehicle"]
+    data["train"] = {"speed_kmh": 100.0, "vehicles": ["manchester_coach"]}
+    data["solver"]["duration"] = 0.01
+    data["contact"]["model"] = "nonlinear"
+    outcome = run_scenario(scenario(data, format="hdf5"))
+    write_run(outcome, tmp_path / "out")
+    with h5py.File(tmp_path / "out" / "histories.h5", "r") as f:
+        g = f["nonlinear"]
+        assert list(g) == ["time", "vehicle1_axle1", "vehicle1_axle2", "vehicle1_axle3", "vehicle1_axle4", "bodies"]
+        assert g["vehicle1_axle3"].attrs["label"] == "vehicle 1 axle 3"
+        bodies = outcome.results["nonlinear"].body_units
+        assert sorted(g["bodies"]) == sorted(["time", *(name.replace(" ", "_") for name in bodies)])
+        for name, unit in bodies.items():
+            assert g["bodies"][name.replace(" ", "_")].attrs["units"] == unit
+            assert g["bodies"][name.replace(" ", "_")].shape == g["time"].shape == (201,)

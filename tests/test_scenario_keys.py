@@ -230,6 +230,7 @@ def cases(f: dict[str, str]) -> dict[str, tuple]:
         "Output.sample_rate": _with(_two_dof, "output", "sample_rate", 50000.0),
         "Output.channels": _with(_two_dof, "output", "channels", ["contact_force"]),
         "Output.format": _with(_two_dof, "output", "format", "hdf5"),
+        "Output.figures": _with(_two_dof, "output", "figures", False),
     }
 
 

@@ -46,19 +46,43 @@ def _max_memory(parser: argparse.ArgumentParser) -> None:
                         help='memory a run may use, e.g. "8GiB" or bytes (default: half the machine\'s)')
 
 
+def _settings(parser: argparse.ArgumentParser) -> None:
+    """--set section.key=VALUE (repeatable) of a command that reads a scenario."""
+    parser.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE", dest="settings",
+                        help='a scenario value, TOML syntax, validated like the file and recorded in '
+                             'summary.json (repeatable): --set solver.duration=1.0 --set contact.model=\"linear\"')
+
+
+def version_text() -> str:
+    """``railexu X (exudyn Y, Python Z)``, from the installed distributions (nothing imported)."""
+    import platform
+    from importlib import metadata
+
+    def version(name: str) -> str:
+        try:
+            return metadata.version(name)
+        except metadata.PackageNotFoundError:
+            return "not installed"
+
+    return f"railexu {version('railexu')} (exudyn {version('exudyn')}, Python {platform.python_version()})"
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``railexu`` argument parser: every command, its options and help."""
     parser = _Parser(prog="railexu", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=version_text())
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     run = sub.add_parser("run", help="run a scenario and write its results folder")
     run.add_argument("scenario", nargs="?", help="scenario TOML (default: the built-in global model)")
     _writing(run, "railexu-results/<scenario>-run")
+    _settings(run)
     run.set_defaults(func=commands.cmd_run)
 
     track = sub.add_parser("track", help="fit the 2-DOF track to a continuous track; write receptances")
     track.add_argument("scenario", help="scenario TOML with [track] model = \"continuous\"")
     _writing(track, "railexu-results/<scenario>-track", memory=False)
+    _settings(track)
     track.set_defaults(func=commands.cmd_track)
 
     contact = sub.add_parser("contact", help="the wheel-rail contact at the static load: K_H, ellipse, peak "
@@ -70,6 +94,7 @@ def build_parser() -> argparse.ArgumentParser:
     profile = sub.add_parser("profile", help="write the irregularity a run would use, and its spectrum")
     profile.add_argument("scenario", nargs="?", help="scenario TOML (default: the built-in global model)")
     _writing(profile, "railexu-results/<scenario>-profile")
+    _settings(profile)
     profile.set_defaults(func=commands.cmd_profile)
 
     figures = sub.add_parser("figures", help="the paper's Figures 1-3 and report.md")
@@ -134,8 +159,11 @@ def _os_error(exc: OSError) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status (see the module docstring)."""
+    from railexu.export import metadata
+
     debug = os.environ.get(DEBUG_VARIABLE, "") not in ("", "0")
     saved = dict(limits)
+    metadata.command_line = ["railexu", *(sys.argv[1:] if argv is None else argv)]
     try:
         with interrupts.handled():
             try:

@@ -10,10 +10,11 @@ from railexu.errors import ScenarioError
 from railexu.export.folder import check_target
 
 
-def _scenario(path: str | None):
-    from railexu.scenario import load_scenario
+def _scenario(path: str | None, settings: list[str] | None = None):
+    """The scenario file (the built-in default without one), with the ``--set`` values applied."""
+    from railexu.scenario.overrides import load_scenario_with
 
-    return load_scenario(path or default_scenario_path())
+    return load_scenario_with(path or default_scenario_path(), settings)
 
 
 def default_out(path: str | None, command: str) -> Path:
@@ -34,7 +35,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from railexu.export.run import write_run
     from railexu.runner import run_scenario
 
-    scenario = _scenario(args.scenario)
+    scenario = _scenario(args.scenario, args.settings)
     out = _out(args, "run", default_out(args.scenario, "run"))
     outcome = run_scenario(scenario)
     out = write_run(outcome, out, overwrite=args.overwrite)
@@ -65,7 +66,7 @@ def cmd_track(args: argparse.Namespace) -> int:
     from railexu.post.receiver import track_kernel
     from railexu.track import fit_two_dof
 
-    scenario = _scenario(args.scenario)
+    scenario = _scenario(args.scenario, args.settings)
     if scenario.continuous_track is None:
         raise ScenarioError("[track] model", "two_dof", '"continuous" for railexu track (a 2-DOF track has no fit)')
     out = _out(args, "track", default_out(args.scenario, "track"))
@@ -112,7 +113,7 @@ def cmd_profile(args: argparse.Namespace) -> int:
     """Write the irregularity a run of the scenario would use (of each distinct wheel profile)."""
     from railexu.export.profile import write_scenario_profiles
 
-    scenario = _scenario(args.scenario)
+    scenario = _scenario(args.scenario, args.settings)
     out = _out(args, "profile", default_out(args.scenario, "profile"))
     signals = write_scenario_profiles(scenario, out, overwrite=args.overwrite)
     print(f"profile written to {out}")

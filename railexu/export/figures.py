@@ -50,6 +50,9 @@ def wheel_forces_figure(result, path: Path | list[Path]) -> list[Path]:
     groups: dict[str, list] = {}
     for wheel in result.wheels:
         groups.setdefault(wheel.label.split(" axle ")[0], []).append(wheel)
+    if len(groups) > 1 and all(len(wheels) == 1 for wheels in groups.values()):
+        # the paper's row of wheels (each its own one-wheel vehicle): one panel, not one per wheel
+        groups = {"every wheel": list(result.wheels)}
     fig, axes = plt.subplots(len(groups), 1, figsize=(7.0, 2.4 * len(groups) + 0.4), sharex=True,
                              squeeze=False)
     for ax, (vehicle, wheels) in zip(axes[:, 0], groups.items()):

@@ -9,7 +9,8 @@ and what it is in ``long_name``, as the CF conventions name them)::
       /<contact model>/                attrs: contact_model
         time                           s, a dimension scale every channel of the model is attached to
         /<wheel>/                      wheel1, wheel2, ... (the paper's case) or vehicle1_axle1, ...;
-                                       attrs: label, wheel_index (1-based), static_contact_force_N
+                                       attrs: label, wheel_index (1-based), static_contact_force_N;
+          time                         a hard link to the model's time (the same dataset)
           contact_force, ...           the [output] channels (N, m, m/s, W)
         /bodies/                       with a [train]: every body history (m, rad, m/s^2)
         /receiver/                     with a [receiver]: time (s), rail_velocity (m/s) and each
@@ -17,7 +18,8 @@ and what it is in ``long_name``, as the CF conventions name them)::
 
 MATLAB reads it with ``h5read(file, "/nonlinear/wheel1/contact_force")`` and ``h5readatt``;
 Python with h5py, pandas via ``pd.DataFrame({k: g[k][:] for k in g})``, xarray through h5netcdf
-(the time is a netCDF-style dimension scale). Compressed with shuffle + gzip level 1 (deflate, which
+(``xr.open_dataset(file, group="nonlinear/wheel1", engine="h5netcdf")``: the time is a netCDF-style
+dimension scale, so it is the coordinate). Compressed with shuffle + gzip level 1 (deflate, which
 every HDF5 reader has).
 """
 from __future__ import annotations
@@ -91,12 +93,14 @@ def write_histories_hdf5(path: Path, scenario, views: dict[str, Any], receivers:
                 w.attrs["label"] = wheel.label or f"wheel {i + 1}"
                 w.attrs["wheel_index"] = i + 1
                 w.attrs["static_contact_force_N"] = float(wheel.static_force)
+                w["time"] = time  # a hard link to the model's time (no copy): each wheel group reads alone
                 for name in channels:
                     if getattr(wheel, name) is not None:
                         _, unit, what = CHANNELS[name]
                         _dataset(w, name, getattr(wheel, name), unit, what, time)
             if view.bodies:
                 b = g.create_group("bodies", track_order=True)
+                b["time"] = time
                 for name, history in view.bodies.items():
                     _dataset(b, name.replace(" ", "_"), history, view.body_units[name], name, time)
             if model in receivers:

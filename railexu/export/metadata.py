@@ -7,11 +7,16 @@ from __future__ import annotations
 
 import hashlib
 import platform
+import shlex
 import sys
 from datetime import datetime, timezone
 from importlib import metadata
 from pathlib import Path
 from typing import Any
+
+#: The command line being run, set by :func:`railexu.cli.main` (None: not run from the command line,
+#: the Python process's own ``sys.argv`` is recorded).
+command_line: list[str] | None = None
 
 #: The distributions whose versions every summary records.
 PACKAGES = ("railexu", "exudyn", "numpy", "scipy", "matplotlib", "h5py")
@@ -48,14 +53,10 @@ def run_metadata(scenario) -> dict[str, Any]:
     versions are :func:`versions`, beside it)."""
     source = getattr(scenario, "source", None)
     return {
-        "command_line": " ".join(["railexu", *sys.argv[1:]]) if _from_cli() else " ".join(sys.argv),
+        "command_line": shlex.join(command_line if command_line is not None else sys.argv),
         "time_utc": utc_now(),
         "scenario_file": str(source) if source is not None else None,
         "scenario_sha256": file_sha256(source) if source is not None and Path(source).is_file() else None,
         "overrides": dict(getattr(scenario, "overrides", None) or {}),
     }
 
-
-def _from_cli() -> bool:
-    argv0 = Path(sys.argv[0]).name if sys.argv and sys.argv[0] else ""
-    return argv0 in ("railexu", "__main__.py")

@@ -28,9 +28,11 @@ MODELS = ("nonlinear", "linear")
 
 
 def default_models_folder() -> Path:
-    """``models/`` of the source tree this railexu comes from, else of the working folder."""
-    here = Path(__file__).resolve().parents[2] / "models"
-    return here if here.is_dir() else Path.cwd() / "models"
+    """The paper's scenario files: the installed package's copy, else ``models/`` of the source tree
+    this railexu comes from, else of the working folder (:func:`railexu.shipped.shipped_folder`)."""
+    from railexu.shipped import shipped_folder
+
+    return shipped_folder("models")
 
 
 def _save(fig, out_dir: Path, stem: str) -> list[Path]:

@@ -13,6 +13,7 @@ from railexu.export.metadata import run_metadata, versions
 from railexu.export.receiver import (receiver_spectrum_figure, receiver_velocity_figure,
                                      write_receiver_spectrum, write_receiver_velocity)
 from railexu.export.tables import write_bodies, write_summary_json
+from railexu.export.units import with_units
 
 #: The HDF5 file of a run with ``[output] format = "hdf5"`` (at the top of its folder).
 HDF5_NAME = "histories.h5"
@@ -25,11 +26,11 @@ def summary(outcome, model: str) -> dict[str, Any]:
         "contact_model": model,
         **outcome.metrics(model),
         "contact_patch": contact_patch_summary(outcome.scenario, result.statics.contact_force),
-        "track_two_dof": asdict(result.track),
-        **({"track_fit": outcome.fit.to_dict()} if outcome.fit is not None else {}),
-        "profile": ([p.info for p in result.profiles] if len(result.profiles) > 1
-                    else result.profiles[0].info),
-        "scenario": outcome.scenario.to_dict(),
+        "track_two_dof": with_units(asdict(result.track)),
+        **({"track_fit": with_units(outcome.fit.to_dict())} if outcome.fit is not None else {}),
+        "profile": with_units([p.info for p in result.profiles] if len(result.profiles) > 1
+                              else result.profiles[0].info),
+        "scenario": with_units(outcome.scenario.to_dict()),
         "stored_histories": stored_histories_summary(outcome, model),
         "versions": versions(),
         "metadata": run_metadata(outcome.scenario),
@@ -40,10 +41,10 @@ def stored_histories_summary(outcome, model: str, rate: StoredRate | None = None
     """What the run stored of its time histories (format, rate, channels, filter) and where."""
     scenario = outcome.scenario
     rate = rate or stored_rate(outcome.results[model], scenario.output)
-    return {"format": scenario.output.format, "sample_rate_Hz": rate.rate_Hz,
-            "solver_rate_Hz": rate.solver_rate_Hz, "decimation_factor": rate.factor,
-            "channels": scenario.output.channels_for(scenario.support), "decimation": rate.note,
-            "metrics": "computed from the full-rate signals of the solver, whatever is stored"}
+    return with_units({"format": scenario.output.format, "sample_rate_Hz": rate.rate_Hz,
+                       "solver_rate_Hz": rate.solver_rate_Hz, "decimation_factor": rate.factor,
+                       "channels": scenario.output.channels_for(scenario.support), "decimation": rate.note,
+                       "metrics": "computed from the full-rate signals of the solver, whatever is stored"})
 
 
 def contact_patch_summary(scenario, static_force: float) -> dict[str, Any]:
@@ -80,6 +81,7 @@ def write_model_folder(outcome, model: str, folder: Path, view=None) -> list[Pat
     and the figures come from it, summary.json from the full-rate result."""
     result = outcome.results[model]
     csv = outcome.scenario.output.format == "csv"
+    draw = outcome.scenario.output.figures
     rate = stored_rate(result, outcome.scenario.output)
     view = view if view is not None else stored_view(result, rate)
     folder.mkdir(parents=True, exist_ok=True)
@@ -87,16 +89,19 @@ def write_model_folder(outcome, model: str, folder: Path, view=None) -> list[Pat
     if result.bodies:
         if csv:
             paths.append(write_bodies(folder / "bodies.csv", view))
-        paths += bodies_figure(view, folder / "bodies.png")
+        if draw:
+            paths += bodies_figure(view, folder / "bodies.png")
     paths.append(write_summary_json(folder / "summary.json", summary(outcome, model)))
-    paths += contact_force_figure({model: view}, folder / "contact_force.png")
-    if len(result.wheels) > 1:
-        paths += wheel_forces_figure(view, folder / "contact_force_wheels.png")
+    if draw:
+        paths += contact_force_figure({model: view}, folder / "contact_force.png")
+        if len(result.wheels) > 1:
+            paths += wheel_forces_figure(view, folder / "contact_force_wheels.png")
     if model in outcome.receiver:
         if csv:
             paths.append(write_receiver_velocity(outcome.receiver[model], folder / "receiver_velocity.csv"))
         paths.append(write_receiver_spectrum(outcome.spectra[model], folder / "receiver_spectrum.csv"))
-        paths += receiver_spectrum_figure({model: outcome.spectra[model]}, folder / "receiver_spectrum.png")
+        if draw:
+            paths += receiver_spectrum_figure({model: outcome.spectra[model]}, folder / "receiver_spectrum.png")
     return paths
 
 
@@ -139,15 +144,17 @@ def write_run(outcome, out_dir: str | Path, *, overwrite: bool = False) -> Path:
         views = stored_views(outcome)
         if outcome.scenario.output.format == "hdf5":
             write_hdf5(outcome, views, work / HDF5_NAME)
+        draw = outcome.scenario.output.figures
         if len(models) == 1:
             write_model_folder(outcome, models[0], work, views[models[0]])
-            if outcome.receiver:
+            if outcome.receiver and draw:
                 receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png")
         else:
             for model in models:
                 write_model_folder(outcome, model, work / model, views[model])
-            contact_force_figure(views, work / "contact_force.png")
-            if outcome.receiver:
+            if draw:
+                contact_force_figure(views, work / "contact_force.png")
+            if outcome.receiver and draw:
                 receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png")
                 receiver_spectrum_figure(outcome.spectra, work / "receiver_spectrum.png")
             write_summary_json(work / "summary.json", {"contact_models": models,

@@ -4,9 +4,11 @@ Only what is *stored* is decimated: metrics always use the full-rate signals.
 
 Filter
 ------
-A linear-phase low-pass FIR (:func:`scipy.signal.firwin`, Kaiser window sized by
-:func:`scipy.signal.kaiserord`), applied centred on each sample (zero phase) by FFT convolution
-(:func:`scipy.signal.fftconvolve`, all channels at once), of which every q-th sample is kept
+A linear-phase low-pass FIR (a windowed sinc, Kaiser window sized by Kaiser's formulas: what
+:func:`scipy.signal.firwin` and :func:`scipy.signal.kaiserord` compute, written here with numpy so
+that storing a run's histories does not import scipy.signal, seconds on a loaded machine; the tests
+check the response with :func:`scipy.signal.freqz`), applied centred on each sample (zero phase) by
+FFT convolution (:mod:`scipy.fft`, all channels at once), of which every q-th sample is kept
 (``time[::q]``). With ``f_out = f_in/q``:
 
 * pass band 0 .. 0.4 f_out, flat within the Kaiser ripple ~``10**(-A/20)`` (A = 80 dB:
@@ -28,8 +30,10 @@ from __future__ import annotations
 
 from functools import lru_cache
 
+import math
+
 import numpy as np
-from scipy.signal import fftconvolve, firwin, freqz, kaiserord
+from scipy import fft as sp_fft
 
 from railexu.defaults import defaults
 from railexu.errors import ScenarioError
@@ -37,6 +41,76 @@ from railexu.errors import ScenarioError
 #: Pass band edge and stop band edge, fractions of the output sample rate.
 PASS_BAND = 0.4
 STOP_BAND = 0.5
+
+
+def kaiser_order(attenuation_dB: float, width: float) -> tuple[int, float]:
+    """Kaiser's estimate of the FIR length and window parameter beta (as :func:`scipy.signal.kaiserord`).
+
+    Parameters
+    ----------
+    attenuation_dB : float
+        Stop band attenuation, dB (> 21).
+    width : float
+        Transition width, fraction of the Nyquist frequency.
+
+    Returns
+    -------
+    taps : int
+        Number of taps.
+    beta : float
+        Kaiser window parameter.
+    """
+    a = abs(attenuation_dB)
+    if a > 50.0:
+        beta = 0.1102 * (a - 8.7)
+    elif a > 21.0:
+        beta = 0.5842 * (a - 21.0) ** 0.4 + 0.07886 * (a - 21.0)
+    else:
+        beta = 0.0
+    return int(math.ceil((a - 7.95) / 2.285 / (math.pi * width) + 1.0)), beta
+
+
+def windowed_sinc(taps: int, cutoff: float, beta: float) -> np.ndarray:
+    """Low-pass FIR: ideal impulse response of cut-off ``cutoff`` (fraction of the Nyquist frequency)
+    times a Kaiser window, scaled to unit gain at 0 Hz (as :func:`scipy.signal.firwin`).
+
+    Parameters
+    ----------
+    taps : int
+        Number of taps (odd: a whole-sample delay).
+    cutoff : float
+        Cut-off, fraction of the Nyquist frequency.
+    beta : float
+        Kaiser window parameter.
+
+    Returns
+    -------
+    ndarray
+        Coefficients.
+    """
+    m = np.arange(taps) - 0.5 * (taps - 1)
+    h = cutoff * np.sinc(cutoff * m) * np.kaiser(taps, beta)
+    return h / h.sum()
+
+
+def symmetric_fir_gain(h: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """|H(e^{i omega})| of a symmetric odd-length FIR (a cosine sum about its centre tap).
+
+    Parameters
+    ----------
+    h : ndarray
+        Coefficients, odd length, symmetric.
+    omega : ndarray
+        Angular frequencies, rad per sample.
+
+    Returns
+    -------
+    ndarray
+        Gain at each frequency.
+    """
+    centre = (h.size - 1) // 2
+    k = np.arange(1, centre + 1)
+    return np.abs(h[centre] + 2.0 * np.cos(np.outer(omega, k)) @ h[centre + 1:])
 
 
 @lru_cache(maxsize=16)
@@ -62,10 +136,10 @@ def anti_alias_filter(ratio: int, attenuation_dB: float = defaults["output.stopb
     # Kaiser's formulas are approximate (79.3 dB for 80 dB asked at q = 5): raise the design
     # attenuation until the response, checked on 16384 stop band frequencies, meets the spec
     for margin_dB in np.arange(0.0, 20.0, 0.5):
-        taps, beta = kaiserord(attenuation_dB + margin_dB, width)
+        taps, beta = kaiser_order(attenuation_dB + margin_dB, width)
         taps += 1 - taps % 2  # odd: a whole-sample delay, so it centres on a sample exactly
-        h = firwin(taps, cutoff, window=("kaiser", beta))
-        if np.max(np.abs(freqz(h, worN=stop)[1])) <= 10.0 ** (-(attenuation_dB + 0.1) / 20.0):
+        h = windowed_sinc(taps, cutoff, beta)
+        if np.max(symmetric_fir_gain(h, stop)) <= 10.0 ** (-(attenuation_dB + 0.1) / 20.0):
             return h
     raise ValueError(f"no Kaiser FIR met {attenuation_dB} dB for a decimation by {ratio}")
 
@@ -122,6 +196,8 @@ def decimate(time_s: np.ndarray, values: np.ndarray, output_rate_Hz: float,
         raise ValueError(f"{x.shape[-1]} samples are too few to decimate by {q} ({h.size}-tap filter)")
     padding = [(0, 0)] * (x.ndim - 1) + [(half, half)]
     padded = np.pad(x, padding, mode="reflect", reflect_type="odd")
-    kernel = h.reshape((1,) * (x.ndim - 1) + (-1,))
-    filtered = fftconvolve(padded, kernel, mode="valid", axes=-1)
+    n = padded.shape[-1] + h.size - 1
+    size = sp_fft.next_fast_len(n, real=True)
+    full = sp_fft.irfft(sp_fft.rfft(padded, size, axis=-1) * sp_fft.rfft(h, size), size, axis=-1)
+    filtered = full[..., h.size - 1:padded.shape[-1]]  # the "valid" part: one sample per input sample
     return t[::q], filtered[..., ::q]

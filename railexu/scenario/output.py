@@ -14,6 +14,7 @@ full-rate signals of the solver, whatever is stored.
   position and the irregularity under it.
 - ``format``: ``"csv"`` (default: one time_history*.csv per wheel, as before) or ``"hdf5"`` (one
   ``histories.h5`` per run: every contact model, wheel and channel, units as attributes).
+- ``figures``: true (default) draws the run's PNG figures; false writes only tables and summary.
 """
 from __future__ import annotations
 
@@ -61,11 +62,15 @@ class Output:
         Names from :data:`CHANNELS`, in storing order (None: :data:`DEFAULT_CHANNELS`).
     format : str
         ``"csv"`` or ``"hdf5"``.
+    figures : bool
+        Whether the run draws its figures (PNG); false leaves only the tables, the histories and
+        summary.json (the figures cost more than the tables: a parameter study or a long train).
     """
 
     sample_rate: float | None = None
     channels: list[str] | None = None
     format: str = from_defaults("output.format")
+    figures: bool = True
 
     def channels_for(self, support: str) -> list[str]:
         """The stored channels on a track of ``support`` (``slab_power`` only on the slab)."""
@@ -95,7 +100,8 @@ def parse_output(table: Any, step_s: float, support: str) -> Output:
     the track's ``support`` (``"ballast"`` or ``"slab"``)."""
     t = _Table({} if table is None else table, "output", input_keys(Output))
     return Output(sample_rate=_sample_rate(t, step_s), channels=_channels(t, support),
-                  format=t.choice("format", FORMATS, defaults["output.format"]))
+                  format=t.choice("format", FORMATS, defaults["output.format"]),
+                  figures=t.boolean("figures", True))
 
 
 def _sample_rate(t: _Table, step_s: float) -> float:

@@ -333,6 +333,7 @@ class Scenario:
     receiver: Receiver | None = None
     output: Output = field(default_factory=Output)
     source: Path | None = field(default=None, metadata={"section": None})
+    overrides: dict[str, Any] = field(default_factory=dict, metadata={"section": None})
 
     @property
     def speed(self) -> float:
