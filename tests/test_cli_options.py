@@ -109,3 +109,12 @@ def test_the_scenario_file_is_hashed_into_the_summary(tmp_path):
     meta = run_metadata(scenario)
     assert meta["scenario_sha256"] == hashlib.sha256(harmonic_scenario_path().read_bytes()).hexdigest()
     assert meta["time_utc"].endswith("Z") and meta["overrides"] == {"solver.duration": 0.01}
+
+
+def test_storing_histories_does_not_import_scipy_signal():
+    # the decimation is numpy and scipy.fft: a run without a receiver never pays scipy.signal's import
+    code = ("import sys, railexu.post.decimate, railexu.post.rounding, railexu.export.histories; "
+            "print('scipy.signal' in sys.modules)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "False"
