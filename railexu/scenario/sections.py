@@ -30,6 +30,7 @@ from railexu.scenario.components import (COMPONENTS, CorrugationComponent, FlatC
                                          RandomComponent, SampledComponent)
 from railexu.scenario.keys import default_of, from_defaults, input_keys  # noqa: F401
 from railexu.scenario.tracks import ContinuousTrack, DiscreteTrack, SupportedRail  # noqa: F401
+from railexu.scenario.output import Output
 
 
 @dataclass(kw_only=True)
@@ -269,7 +270,9 @@ class Scenario:
     solver: Solver
     bogie: WheelRow = field(default_factory=WheelRow)
     receiver: Receiver | None = None
+    output: Output = field(default_factory=Output)
     source: Path | None = field(default=None, metadata={"section": None})
+    overrides: dict[str, Any] = field(default_factory=dict, metadata={"section": None})
 
     @property
     def speed(self) -> float:
