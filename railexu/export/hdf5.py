@@ -14,7 +14,10 @@ and what it is in ``long_name``, as the CF conventions name them)::
           contact_force, ...           the [output] channels (N, m, m/s, W)
         /bodies/                       with a [train]: every body history (m, rad, m/s^2)
         /receiver/                     with a [receiver]: time (s), rail_velocity (m/s) and each
-                                       wheel's share wheel1, ...; attrs: position_m
+                                       wheel's share wheel1, ... (continuous track), or the track's
+                                       sensors rail_displacement, rail_acceleration,
+                                       sleeper_velocity, sleeper_displacement (discrete track);
+                                       attrs: position_m
 
 MATLAB reads it with ``h5read(file, "/nonlinear/wheel1/contact_force")`` and ``h5readatt``;
 Python with h5py, pandas via ``pd.DataFrame({k: g[k][:] for k in g})``, xarray through h5netcdf
@@ -59,6 +62,15 @@ def _time(group, name: str, time: np.ndarray, long_name: str):
     ds = _dataset(group, name, time, "s", long_name)
     ds.make_scale(name)
     return ds
+
+
+#: A discrete track's receiver channels beside the velocity: attribute, unit, what it is.
+TRACK_RECEIVER_CHANNELS = (
+    ("displacement", "m", "vertical rail displacement at the receiver, upward, from the track at rest"),
+    ("acceleration", "m/s^2", "vertical rail acceleration at the receiver, upward"),
+    ("sleeper_velocity", "m/s", "vertical velocity of the sleeper nearest the receiver, upward"),
+    ("sleeper_displacement", "m", "vertical displacement of the sleeper nearest the receiver, upward"),
+)
 
 
 def write_histories_hdf5(path: Path, scenario, views: dict[str, Any], receivers: dict[str, Any],
@@ -109,6 +121,10 @@ def write_histories_hdf5(path: Path, scenario, views: dict[str, Any], receivers:
                 r.attrs["position_m"] = float(v.receiver_position)
                 rt = _time(r, "time", v.time, "time of the receiver velocity")
                 _dataset(r, "rail_velocity", v.velocity, "m/s", "vertical rail velocity at the receiver, upward", rt)
-                for i, share in enumerate(v.shares):
+                for name, unit, what in TRACK_RECEIVER_CHANNELS:
+                    if hasattr(v, name):  # a discrete track's own sensors
+                        _dataset(r, f"rail_{name}" if "sleeper" not in name else name, getattr(v, name),
+                                 unit, what, rt)
+                for i, share in enumerate(getattr(v, "shares", ())):  # the convolution's per-wheel parts
                     _dataset(r, f"wheel{i + 1}", share, "m/s", f"wheel {i + 1}'s share of the rail velocity", rt)
     return path
