@@ -289,3 +289,20 @@ def test_railexu_track_writes_the_model_periodic_and_continuous_receptances(tmp_
     assert np.max(np.abs(cont[band])) > 3.0
     assert (tmp_path / "track" / "receptance.png").stat().st_size > 10_000
     assert "pinned-pinned" in done.stdout
+
+
+def test_a_train_of_real_vehicles_runs_on_the_discrete_track_from_its_static_state(default_data):
+    data = on_discrete(default_data)
+    del data["vehicle"]
+    data["train"] = {"speed_kmh": 100.0, "vehicles": ["manchester_coach"]}
+    data["profile"] = {"kind": "none"}
+    data["contact"]["model"] = "nonlinear"
+    data["solver"].update(duration=0.005, step=1e-5)
+    outcome = run_discrete(data)
+    result = outcome.results["nonlinear"]
+    assert [w.label for w in result.wheels] == [f"vehicle 1 axle {i}" for i in (1, 2, 3, 4)]
+    for wheel in result.wheels:
+        # the lever rule's static load on each wheel, and the shared rail's static line under all four
+        assert wheel.contact_force[0] == pytest.approx(wheel.static_force, rel=1e-6)
+        assert np.max(np.abs(wheel.contact_force / wheel.static_force - 1.0)) < 0.03
+    assert "vehicle 1 carbody bounce" in result.bodies

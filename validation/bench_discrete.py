@@ -4,13 +4,16 @@ The coach, per rail: axles at 0, -2.5, -17.5 and -20 m from the leading one (2.5
 17.5 m bogie spacing), each wheel 907 kg unsprung on a 1.2 MN/m, 4 kN s/m primary spring to a fixed
 sprung mass, static contact force 80 kN + the wheel's weight, nonlinear Hertz contact, no
 irregularity (the sleeper passing is the excitation). Track: the reference README's ballasted
-track on 104 sleepers (62.4 m, 6 beam elements per span). The passage: from the leading wheel 5 m
+track on 104 sleepers (62.4 m, 4 beam elements per span, the default). The passage: from the leading wheel 5 m
 before the receiver to the last wheel 5 m past it (30 m, 1.08 s, 108,000 steps).
 
-Printed: wall time of the build, the solve and the export (sensors to CSV in a temporary folder),
-Exudyn's own CPU-time split, the time spent in the Python contact functions (forces, Jacobian,
-sensors) and, as a reference in the same run, the time per step of the same track without wheels.
-Asserts nothing (a benchmark, not a test).
+Printed, for the implicit and the predicted contacts (``--coupling``): wall and CPU time of the
+build, the solve and the export (every wheel's histories and the receiver to CSV in a temporary
+folder, as railexu writes them), the CPU time spent in the Python contact functions (forces,
+Jacobian or pre-step, the wheel sensor), and, as a reference in the same run, the time per step of
+the same track without wheels; with both, how far the predicted histories are from the implicit
+ones. The CPU time is what the run costs without the other jobs of a shared machine (there the wall
+time can be several times larger). Asserts nothing (a benchmark, not a test).
 
 Run from the repository root: ``python -m validation.bench_discrete [--fraction 0.1]`` (a fraction
 of the passage, for a quick look, on the whole passage's contact path; the times are then also
@@ -104,11 +107,11 @@ def timed(mbs, hub, sensor):
 
     def wrap(function, key):
         def wrapper(*args):
-            start = time.perf_counter()
+            start = time.process_time()     # CPU time: the other jobs on a shared machine do not count
             try:
                 return function(*args)
             finally:
-                spent[key] += time.perf_counter() - start
+                spent[key] += time.process_time() - start
                 spent["calls"] += key == "contact"
         return wrapper
 
@@ -137,10 +140,10 @@ def passage(coupling: str, duration: float, scale: float) -> dict:
     steps = int(round(duration / STEP))
     print(f"{coupling} contacts: coach, 4 axles, {SPEED * 3.6:.0f} km/h, {TRACK.sleepers} sleepers, "
           f"{mbs.systemData.ODE2Size()} ODE2 coordinates, {steps} steps of {STEP:g} s")
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     mbs.SolveDynamic(settings(duration))
-    solve_time = time.perf_counter() - start
-    start = time.perf_counter()
+    solve_time, solve_cpu = time.perf_counter() - start, time.process_time() - cpu
+    start, cpu = time.perf_counter(), time.process_time()
     wheels = mbs.GetSensorStoredData(sensors[0])
     with tempfile.TemporaryDirectory() as folder:
         for i in range(len(AXLES)):   # the per-wheel time histories railexu writes
@@ -149,20 +152,23 @@ def passage(coupling: str, duration: float, scale: float) -> dict:
         receiver = [mbs.GetSensorStoredData(number) for number in items.sensors.values()]
         write_csv(Path(folder) / "receiver.csv", ["time_s"] + list(items.sensors),
                   [receiver[0][:, 0]] + [r[:, 1] for r in receiver])
-    export_time = time.perf_counter() - start
+    export_time, export_cpu = time.perf_counter() - start, time.process_time() - cpu
     python = spent["contact"] + spent["jacobian"] + spent["sensors"]
     print(f"  build {build_time:.2f} s, solve {solve_time:.1f} s, export {export_time:.2f} s; whole passage: "
           f"solve {solve_time * scale:.0f} s, total {build_time + (solve_time + export_time) * scale:.0f} s "
           f"(target 60 s)")
-    print(f"  per step {1e3 * solve_time / steps:.3f} ms: Python contact functions {1e3 * spent['contact'] / steps:.3f} ms "
+    print(f"  CPU time of this process (what the run costs without the other jobs on the machine): solve "
+          f"{solve_cpu:.1f} s ({solve_cpu / solve_time:.0%} of the wall time), export {export_cpu:.2f} s; whole "
+          f"passage {build_time + (solve_cpu + export_cpu) * scale:.0f} s")
+    print(f"  per step (CPU) {1e3 * solve_cpu / steps:.3f} ms: Python contact functions {1e3 * spent['contact'] / steps:.3f} ms "
           f"({spent['calls'] / steps:.1f} calls a step), Jacobian {1e3 * spent['jacobian'] / steps:.3f} ms, "
-          f"wheel sensor {1e3 * spent['sensors'] / steps:.3f} ms; the rest, {1e3 * (solve_time - python) / steps:.3f} ms, "
+          f"wheel sensor {1e3 * spent['sensors'] / steps:.3f} ms; the rest, {1e3 * (solve_cpu - python) / steps:.3f} ms, "
           f"is Exudyn (solver and its calls into Python)")
     forces = np.array([wheels[:, 1 + 6 * i] for i in range(len(AXLES))])
     velocity = mbs.GetSensorStoredData(items.sensors["receiver_velocity"])[:, 1]
     print(f"  contact force per wheel: min {forces.min() / 1e3:.2f} kN, max {forces.max() / 1e3:.2f} kN; "
           f"receiver velocity peak {np.abs(velocity).max() * 1e3:.3f} mm/s")
-    return dict(solve=solve_time, steps=steps, forces=forces, velocity=velocity, time=wheels[:, 0])
+    return dict(solve=solve_time, cpu=solve_cpu, steps=steps, forces=forces, velocity=velocity, time=wheels[:, 0])
 
 
 def main() -> None:
@@ -177,12 +183,14 @@ def main() -> None:
     # reference in the same run: the track alone, 2 % of the passage
     ref_duration = 0.02 * 30.0 / SPEED
     _sc0, mbs0, *_ = build(False, 0.0)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     mbs0.SolveDynamic(settings(ref_duration))
     per_step_ref = (time.perf_counter() - start) / round(ref_duration / STEP)
+    cpu_ref = (time.process_time() - cpu) / round(ref_duration / STEP)
     for coupling, run in runs.items():
-        print(f"{coupling}: {1e3 * run['solve'] / run['steps']:.3f} ms a step, {run['solve'] / run['steps'] / per_step_ref:.2f} "
-              f"times the track alone ({1e3 * per_step_ref:.3f} ms a step)")
+        print(f"{coupling}: {1e3 * run['solve'] / run['steps']:.3f} ms a step (CPU {1e3 * run['cpu'] / run['steps']:.3f} ms), "
+              f"{run['cpu'] / run['steps'] / cpu_ref:.2f} times the track alone in CPU time "
+              f"({1e3 * cpu_ref:.3f} ms a step; wall {1e3 * per_step_ref:.3f} ms)")
     if len(runs) == 2:
         a, b = runs["implicit"], runs["predicted"]
         dynamic = np.abs(a["forces"] - a["forces"][:, :1]).max()
