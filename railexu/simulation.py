@@ -8,6 +8,7 @@ Two ways in:
 """
 from __future__ import annotations
 
+import contextlib
 import time as _time
 from dataclasses import dataclass, field
 from typing import Any
@@ -308,7 +309,7 @@ def solve(mbs, scenario: Scenario, items: ModelItems) -> Result:
     try:
         # a Ctrl-C or SIGTERM stops the solver after its step and raises Interrupted here, never a
         # solver failure (railexu.interrupts)
-        with interrupts.solving(mbs):
+        with interrupts.solving(mbs), _quiet_allocation_check(getattr(items, "rail", None) is not None):
             ok = mbs.SolveDynamic(settings, solverType=kind)
     except Exception as exc:  # Exudyn raises on Newton failure / NaN
         interrupted = _interrupt_inside(exc)
@@ -360,6 +361,22 @@ def _track_receiver(mbs, scenario: Scenario, items, time: np.ndarray, keep: np.n
                          sleeper_position=round(float(track.sleeper_positions()[rail.receiver_sleeper]) + track.rail_start, 9),
                          info={"source": "discrete track sensors (no convolution)",
                                "requested_position_m": scenario.receiver.position})
+
+
+@contextlib.contextmanager
+def _quiet_allocation_check(quiet: bool):
+    """On a discrete track, without Exudyn's warning of memory allocations in every step: its
+    Python contact and sensor functions allocate their lists every step by design (the warning
+    would print on every run). Restores Exudyn's threshold afterwards."""
+    import exudyn.solver as exu_solver
+
+    saved = exu_solver.solverCheckMemoryAllocationsThreshold
+    if quiet:
+        exu_solver.solverCheckMemoryAllocationsThreshold = float("inf")
+    try:
+        yield
+    finally:
+        exu_solver.solverCheckMemoryAllocationsThreshold = saved
 
 
 def _interrupt_inside(exc: BaseException) -> KeyboardInterrupt | None:
