@@ -51,6 +51,7 @@ from typing import Any
 
 import numpy as np
 from scipy.signal import resample_poly
+from scipy.sparse import csr_matrix
 
 from railexu.track.kernel import CrossImpulseResponse, HystereticLine, interpolation_stencil
 
@@ -129,11 +130,28 @@ def _extend_linearly(x: np.ndarray, before: int, after: int) -> np.ndarray:
     return np.concatenate([head, x, tail], axis=1)
 
 
+#: Rows (time samples) of one block of :func:`_convolve_band`: the block's interpolated kernel
+#: columns take rows x lags x 8 bytes (2048 x 464 lags: 7.6 MB).
+_BLOCK_ROWS = 2048
+
+
 def _convolve_band(band: CrossImpulseResponse, forces: np.ndarray, xi: np.ndarray, n_out: int) -> np.ndarray:
     """Shares [n_wheels, n_out] of one kernel band (no sign flip), inputs on the band's step.
 
     ``forces`` and ``xi`` (receiver minus wheel position) are [n_wheels, n_out] on the band's time
     grid; beyond them the forces hold their end values and the wheels keep their end speeds.
+
+    For output t and lag c the wheel's force at tau = t - lag_c meets the kernel column at its
+    distance xi(tau)::
+
+        share(t) = sum_c sum_k a_k(tau) h[r_k(tau), c],   a_k = w_k(xi(tau)) F(tau) dt
+
+    (r_k, w_k the interpolation stencil). Reordered by tau: every input sample tau spreads the
+    interpolated kernel column G[tau, :] = sum_k a_k(tau) h[r_k(tau), :] over the outputs
+    tau + lag_c, so share(t) is the sum of G along an anti-diagonal. Per wheel only the samples
+    where it is within the kernel's length count (elsewhere every weight is 0: a wheel is there for
+    about 1.4 s of an 8 s passage); they are taken in blocks of :data:`_BLOCK_ROWS`, G is one
+    sparse (4 entries a row) times dense product, and the anti-diagonal sums one ``bincount``. The same sum as a loop over lags over every sample, in another order.
     """
     dt = band.time_step
     j0 = int(round(band.start_time / dt))             # first lag (<= 0)
@@ -142,15 +160,34 @@ def _convolve_band(band: CrossImpulseResponse, forces: np.ndarray, xi: np.ndarra
     before, after = max(j1, 0), max(-j0, 0)
     f = np.pad(forces, ((0, 0), (before, after)), mode="edge")
     x = _extend_linearly(xi, before, after)
-    rows, weights = interpolation_stencil(band.distances, x, band.interpolation)   # [n_w, n_pad, m]
-    rows = np.ascontiguousarray(np.moveaxis(rows, -1, 1))                          # [n_w, m, n_pad]
-    amplitudes = np.ascontiguousarray(np.moveaxis(weights, -1, 1)) * (f * dt)[:, None, :]
-    table = np.ascontiguousarray(band.values.T)      # [n_lag, n_dist]: one lag is contiguous
-    acc = np.zeros(rows.shape[:2] + (n_out,))
-    for c in range(n_lag):
-        s = before - (j0 + c)                         # padded index of tau = t - lag at output 0
-        acc += amplitudes[..., s:s + n_out] * table[c][rows[..., s:s + n_out]]
-    return acc.sum(axis=1)
+    table = np.ascontiguousarray(band.values)         # [n_dist, n_lag]
+    n_dist = table.shape[0]
+    diagonal = None                                   # i = r + c of every G[r, c] of a block
+    out = np.zeros((forces.shape[0], n_out))
+    for w in range(forces.shape[0]):
+        rows, weights = interpolation_stencil(band.distances, x[w], band.interpolation)   # [n_pad, m]
+        amplitudes = weights * (f[w] * dt)[:, None]
+        active = np.flatnonzero(np.any(amplitudes != 0.0, axis=1))
+        if active.size == 0:
+            continue
+        # padded sample P reaches the outputs t = P - before + j0 + c, c = 0 .. n_lag-1
+        lo = max(int(active[0]), before - j0 - (n_lag - 1))
+        hi = min(int(active[-1]) + 1, n_out - 1 + before - j0 + 1)
+        for start in range(lo, hi, _BLOCK_ROWS):
+            stop = min(start + _BLOCK_ROWS, hi)
+            m = stop - start
+            size = rows.shape[1]
+            stencil = csr_matrix((amplitudes[start:stop].ravel(), rows[start:stop].ravel(),
+                                  np.arange(0, m * size + 1, size)), shape=(m, n_dist))
+            columns = stencil @ table                                # G [m, n_lag]
+            if diagonal is None or diagonal.size != columns.size:
+                diagonal = (np.arange(m)[:, None] + np.arange(n_lag)[None, :]).ravel()
+            y = np.bincount(diagonal, weights=columns.ravel(), minlength=m + n_lag - 1)   # sum_c G[i - c, c]
+            first = start - before + j0               # output of y[0]
+            a, b = max(first, 0), min(first + y.size, n_out)
+            if a < b:
+                out[w, a:b] += y[a - first:b - first]
+    return out
 
 
 def _hilbert_share(part: HystereticLine, forces: np.ndarray, xi: np.ndarray) -> np.ndarray:
