@@ -22,7 +22,7 @@ from railexu.profiles import build_profile
 from railexu.profiles.bogie import add_wheel_components, build_wheel_profiles
 from railexu.profiles.signal import ProfileSignal
 from railexu.scenario import Scenario, TwoDofTrack, train_of
-from railexu.vehicle import axle_offsets, axle_positions, first_axle_positions, static_wheel_loads
+from railexu.vehicle import axle_offsets, axle_positions, static_wheel_loads
 from railexu.statics import StaticState
 from railexu.defaults import defaults
 from railexu.errors import SimulationError
@@ -255,7 +255,7 @@ def solve(mbs, scenario: Scenario, items: ModelItems) -> Result:
         reason = "the solver reported failure"
     wall = _time.perf_counter() - start
     if ok:
-        time = mbs.GetSensorStoredData(items.wheels[0].sensors["contact_force"])[:, 0]
+        time = mbs.GetSensorStoredData(items.wheels[0].sensors["wheel_displacement"])[:, 0]
         # a long run's accumulated time ends a hair before endTime, and Exudyn records the end once
         # more (815,617 steps of 1e-5 s: a last sample 1.4e-10 s after the one before): keep one
         keep = np.concatenate([[True], np.diff(time) > 0.5 * solver.step])
@@ -293,9 +293,13 @@ def _history(mbs, wheel, scenario: Scenario, time: np.ndarray, keep: np.ndarray)
     statics = wheel.statics
     rolled = wheel.rolled_start + scenario.speed * time
     eps = wheel.profile(rolled)
+    approach = (column("approach") if "approach" in wheel.sensors
+                else column("rail_displacement") - column("wheel_displacement"))
+    force = (column("contact_force") if "contact_force" in wheel.sensors
+             else wheel.force_from_deflection(approach - eps))
     return WheelHistory(
-        contact_force=column("contact_force"),
-        contact_deflection=column("approach") - eps,
+        contact_force=force,
+        contact_deflection=approach - eps,
         wheel_displacement=column("wheel_displacement") - statics.wheel,
         wheel_velocity=column("wheel_velocity"),
         rail_displacement=column("rail_displacement") - statics.rail,
@@ -319,13 +323,13 @@ def _bodies(mbs, items: ModelItems, keep: np.ndarray) -> tuple[dict[str, np.ndar
     for vehicle in items.vehicles:
         for name, sensor in vehicle.sensors.items():
             key = f"vehicle {vehicle.index + 1} {name}"
-            history = mbs.GetSensorStoredData(sensor.sensor)[keep, sensor.column]
+            history = sensor.values(mbs.GetSensorStoredData(sensor.sensor)[keep])
             histories[key] = history - history[0] if sensor.unit in ("m", "rad") else history
             units[key] = sensor.unit
     return histories, units
 
 
-def simulate(scenario: Scenario, contact_model: str | None = None) -> Result:
+def simulate(scenario: Scenario, contact_model: str | None = None, *, jobs: int | None = None) -> Result:
     """Run one contact model of ``scenario`` in a fresh Exudyn system.
 
     Parameters
@@ -335,56 +339,32 @@ def simulate(scenario: Scenario, contact_model: str | None = None) -> Result:
     contact_model : str, optional
         ``"nonlinear"``, ``"linear"`` or ``"winkler"``; default: the scenario's (which must not be
         ``"both"`` or ``"all"``).
+    jobs : int, optional
+        Worker processes for the vehicles of a train (default: ``RAILEXU_JOBS`` or the
+        processors, see :func:`railexu.vehicles_apart.jobs_for`).
     """
     contact_model = contact_model or scenario.contact.model
     if contact_model not in ("nonlinear", "linear", "winkler"):
         raise ValueError("simulate runs one contact model: 'nonlinear', 'linear' or 'winkler'")
     track = resolve_track(scenario)
-    return _run_vehicles_apart(scenario, contact_model, track, wheel_profiles(scenario, track))
+    return _run_vehicles_apart(scenario, contact_model, track, wheel_profiles(scenario, track), jobs)
 
 
-def simulate_all(scenario: Scenario, track: TwoDofTrack | None = None) -> dict[str, Result]:
+def simulate_all(scenario: Scenario, track: TwoDofTrack | None = None, *,
+                 jobs: int | None = None) -> dict[str, Result]:
     """Every contact model the scenario asks for (both for ``"both"``), keyed by model name.
 
-    ``track`` defaults to :func:`resolve_track` of the scenario.
+    ``track`` defaults to :func:`resolve_track` of the scenario; ``jobs`` as :func:`simulate`.
     """
     track = track or resolve_track(scenario)
     profiles = wheel_profiles(scenario, track)
-    return {model: _run_vehicles_apart(scenario, model, track, profiles) for model in scenario.contact.models}
+    return {model: _run_vehicles_apart(scenario, model, track, profiles, jobs) for model in scenario.contact.models}
 
 
 def _run_vehicles_apart(scenario: Scenario, contact_model: str, track: TwoDofTrack,
-                        profiles: list[ProfileSignal]) -> Result:
-    """One contact model, each vehicle of the train in an Exudyn system of its own, merged into one
-    :class:`Result` (wheels in axle order, bodies of every vehicle, wall times added).
+                        profiles: list[ProfileSignal], jobs: int | None = None) -> Result:
+    """One contact model, each vehicle in a system of its own, in parallel processes
+    (:func:`railexu.vehicles_apart.run_vehicles_apart`)."""
+    from railexu.vehicles_apart import run_vehicles_apart
 
-    On per-wheel tracks the vehicles do not interact, so this is the same model as one system of
-    the whole train (:func:`build`); but each Newton step of a nonlinear contact may refactorise the
-    system's dense Jacobian, at a cost growing with the cube of its size: eight 18-DOF coaches are
-    far cheaper than one 144-DOF train.
-    """
-    from railexu.model.train import add_train_on_two_dof_tracks
-
-    train = train_of(scenario)
-    parts, offset = [], 0
-    for index, (vehicle, first) in enumerate(zip(train.vehicles, first_axle_positions(train))):
-        count = len(axle_offsets(vehicle))
-        mbs = exu.SystemContainer().AddSystem()
-        items = add_train_on_two_dof_tracks(
-            mbs, vehicles=[vehicle], first_axle_positions=[float(first)], track=track,
-            profiles=profiles[offset:offset + count], contact_model=contact_model,
-            hertz_constant=scenario.contact.hertz_constant, speed=scenario.speed, gravity=scenario.solver.gravity,
-            support=scenario.support, slab=scenario.slab, first_vehicle_index=index,
-            wheel_radius=scenario.wheel_radius)
-        mbs.Assemble()
-        parts.append(solve(mbs, scenario, items))
-        offset += count
-    if len(parts) == 1:
-        return parts[0]
-    first = parts[0]
-    return Result(scenario=scenario, contact_model=contact_model, time=first.time,
-                  wheels=[w for part in parts for w in part.wheels], statics=first.statics, track=track,
-                  profiles=[p for part in parts for p in part.profiles],
-                  wall_time=sum(part.wall_time for part in parts),
-                  bodies={k: v for part in parts for k, v in part.bodies.items()},
-                  body_units={k: v for part in parts for k, v in part.body_units.items()})
+    return run_vehicles_apart(scenario, contact_model, track, profiles, jobs=jobs)

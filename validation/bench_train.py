@@ -12,6 +12,13 @@ Prints the wall time of each stage (2-DOF fit, solver, receiver convolution, exp
 and the wheel-seconds simulated per second of wall time (wheels x simulated time / wall time).
 Issue 10's target: under 60 s for the whole passage on this 2-core machine, solver and exports
 together. Not a test: a measurement (the machine is shared; run it when it is idle).
+
+The coaches are solved condensed (:mod:`railexu.model.condensed`) in ``--jobs`` worker processes
+(default: ``RAILEXU_JOBS`` or the processors). As references in the same run it also times, over
+``--reference`` s of simulated time, the first coach built item by item against condensed (one
+process, microseconds per step), and the receiver convolution against the direct sum over every
+lag and sample that railexu used before (:func:`direct_band_sum`, two wheels over the same time),
+and prints the ratios.
 """
 from __future__ import annotations
 
@@ -22,9 +29,13 @@ import time
 import tomllib
 from pathlib import Path
 
-from railexu.defaults import default_scenario_path
+import numpy as np
+
+from railexu.defaults import default_scenario_path, defaults
 from railexu.scenario import parse_scenario, train_of
+from railexu.track.kernel import interpolation_stencil
 from railexu.vehicle import axle_positions
+from railexu.vehicles_apart import jobs_for
 
 SPEED_KMH = 100.0
 LEAD_IN = 15.0  # m before the receiver at t = 0, and past it at the end
@@ -58,6 +69,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--duration", type=float, default=None, help="s (default: the whole passage)")
     parser.add_argument("--step", type=float, default=1e-5, help="s")
     parser.add_argument("--out", help="results folder (default: a temporary one, removed)")
+    parser.add_argument("--jobs", type=int, default=None, help="worker processes (default: RAILEXU_JOBS or the CPUs)")
+    parser.add_argument("--reference", type=float, default=0.2,
+                        help="s of simulated time of the same-run references (0: none)")
     args = parser.parse_args(argv)
 
     from railexu.export.run import write_run
@@ -75,9 +89,10 @@ def main(argv: list[str] | None = None) -> None:
     clock["2-DOF fit"] = time.perf_counter() - start
 
     start = time.perf_counter()
-    results = simulate_all(s, track=fit.track)
+    results = simulate_all(s, track=fit.track, jobs=args.jobs)
     clock["profiles + build + solver"] = time.perf_counter() - start
     solver = sum(r.wall_time for r in results.values())
+    jobs = jobs_for(len(s.train.train.vehicles), s.solver.number_of_steps, args.jobs)
 
     from railexu.runner import RunOutcome
 
@@ -98,12 +113,87 @@ def main(argv: list[str] | None = None) -> None:
     total = sum(clock.values())
     for name, seconds in clock.items():
         print(f"  {name:30s} {seconds:8.2f} s  ({seconds / total:5.1%})")
-    print(f"    of which Exudyn's SolveDynamic {solver:8.2f} s")
+    steps = s.solver.number_of_steps
+    print(f"    of which Exudyn's SolveDynamic {solver:8.2f} s summed over {jobs} process(es) "
+          f"({solver / steps / args.coaches * 1e6:.1f} us a step a coach)")
     print(f"  total {total:.2f} s (target 60 s); {wheels * s.solver.duration / total:.2f} wheel-seconds "
           f"simulated per second of wall time")
     m = outcome.metrics("nonlinear")
     print(f"  peak force {m['max_contact_force_N'] / 1e3:.1f} kN on {m.get('max_contact_force_wheel')}, "
           f"RMS receiver velocity {m['rms_receiver_velocity_m_s'] * 1e3:.2f} mm/s")
+
+
+    if args.reference > 0:
+        references(s, fit.track, outcome.kernel, args.reference)
+
+
+def direct_band_sum(band, forces, xi, n_out):
+    """The receiver convolution of one kernel band as railexu computed it before: for every lag,
+    one gather over every wheel and every sample (the reference of the timing ratio)."""
+    dt = band.time_step
+    j0 = int(round(band.start_time / dt))
+    n_lag = band.values.shape[1]
+    before, after = max(j0 + n_lag - 1, 0), max(-j0, 0)
+    f = np.pad(forces, ((0, 0), (before, after)), mode="edge")
+    head = xi[:, :1] + (xi[:, 1:2] - xi[:, :1]) * np.arange(-before, 0)
+    tail = xi[:, -1:] + (xi[:, -1:] - xi[:, -2:-1]) * np.arange(1, after + 1)
+    x = np.concatenate([head, xi, tail], axis=1)
+    rows, weights = interpolation_stencil(band.distances, x, band.interpolation)
+    amplitudes = weights * (f * dt)[..., None]
+    out = np.zeros((forces.shape[0], n_out))
+    for c in range(n_lag):
+        start = before - (j0 + c)
+        out += np.sum(amplitudes[:, start:start + n_out] * band.values[rows[:, start:start + n_out], c], axis=-1)
+    return out
+
+
+def references(s, track, kernel, seconds: float) -> None:
+    """Same-run references over ``seconds`` of simulated time: the first coach built item by item
+    and condensed, and the convolution of two wheels blocked and by the direct sum."""
+    import dataclasses
+
+    import exudyn as exu
+
+    from railexu.model.condensed import add_condensed_train
+    from railexu.model.train import add_train_on_two_dof_tracks
+    from railexu.post import convolution
+    from railexu.simulation import solve, wheel_profiles
+    from railexu.vehicle import first_axle_positions
+
+    short = dataclasses.replace(s, solver=dataclasses.replace(s.solver, duration=seconds))
+    steps = short.solver.number_of_steps
+    profiles = wheel_profiles(short, track)
+    train = train_of(short)
+    print(f"  references over {seconds:g} s ({steps:,} steps), vehicle 1, in this process:")
+    timing = {}
+    for name, builder in (("items", add_train_on_two_dof_tracks), ("condensed", add_condensed_train)):
+        container = exu.SystemContainer()
+        mbs = container.AddSystem()
+        items = builder(mbs, vehicles=train.vehicles[:1], first_axle_positions=[float(first_axle_positions(train)[0])],
+                        track=track, profiles=profiles[:4], contact_model="nonlinear",
+                        hertz_constant=short.contact.hertz_constant, speed=short.speed,
+                        gravity=short.solver.gravity, support=short.support, slab=short.slab,
+                        wheel_radius=short.wheel_radius)
+        mbs.Assemble()
+        result = solve(mbs, short, items)
+        timing[name] = result.wall_time / steps * 1e6
+        print(f"    {name:9s} {timing[name]:6.1f} us a step")
+    print(f"    condensed / items: {timing['condensed'] / timing['items']:.3f}")
+    forces = np.array([w.contact_force for w in result.wheels[:2]])
+    positions = np.array([w.position for w in result.wheels[:2]])
+    clock = {}
+    for name, band_sum in (("blocked", convolution._convolve_band), ("direct", direct_band_sum)):
+        original = convolution._convolve_band
+        convolution._convolve_band = band_sum
+        try:
+            start = time.perf_counter()
+            convolution.receiver_velocity(result.time, forces, positions, s.receiver.position, kernel,
+                                          defaults["post.receiver_output_step"])
+            clock[name] = time.perf_counter() - start
+        finally:
+            convolution._convolve_band = original
+        print(f"    convolution {name:8s} {clock[name]:7.3f} s (2 wheels)")
+    print(f"    blocked / direct: {clock['blocked'] / clock['direct']:.3f}")
 
 
 if __name__ == "__main__":

@@ -20,9 +20,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from types import SimpleNamespace
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import exudyn as exu
+import numpy as np
 from exudyn.itemInterface import MarkerNodeCoordinate, NodePointGround, SensorNode
 
 from railexu.model.contact import contact_force_law
@@ -44,7 +45,10 @@ class WheelModel:
     ``sensors`` maps a result quantity to its sensor number: contact_force (N), approach
     (y_rail - y_wheel, m), wheel_displacement, wheel_velocity, rail_displacement, rail_velocity,
     sleeper_displacement, sleeper_velocity (m, m/s; absolute, from the unloaded configuration);
-    ``columns`` the column of each in its stored data (0 is the time).
+    ``columns`` the column of each in its stored data (0 is the time). Without an ``"approach"``
+    sensor the approach is ``rail_displacement - wheel_displacement``; without a
+    ``"contact_force"`` sensor the force is ``force_from_deflection(approach - eps)``, the contact
+    law in numpy (N from m; :mod:`railexu.model.condensed`).
     """
 
     wheel: WheelAttachment
@@ -56,6 +60,7 @@ class WheelModel:
     profile: ProfileSignal
     rolled_start: float
     position_start: float
+    force_from_deflection: Callable[[np.ndarray], np.ndarray] | None = field(default=None, repr=False)
 
     @property
     def label(self) -> str:
