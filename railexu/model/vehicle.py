@@ -29,6 +29,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from railexu.model.articulated import add_articulated_vehicle
 from railexu.model.vehicle_builders import add_bogie_vehicle, add_fixed_sprung_mass_wheel, add_full_vehicle
 from railexu.model.vehicle_items import (
     BodyItems,
@@ -38,7 +39,14 @@ from railexu.model.vehicle_items import (
     WheelStaticDisplacements,
     static_displacements,
 )
-from railexu.vehicle import BogieVehicle, FixedSprungMassWheel, FullVehicle, Train, first_axle_positions
+from railexu.vehicle import (
+    ArticulatedVehicle,
+    BogieVehicle,
+    FixedSprungMassWheel,
+    FullVehicle,
+    Train,
+    first_axle_positions,
+)
 
 
 #: The builder of each vehicle kind.
@@ -46,6 +54,7 @@ BUILDERS: dict[str, VehicleBuilder] = {
     FixedSprungMassWheel.kind: add_fixed_sprung_mass_wheel,
     BogieVehicle.kind: add_bogie_vehicle,
     FullVehicle.kind: add_full_vehicle,
+    ArticulatedVehicle.kind: add_articulated_vehicle,
 }
 
 
@@ -81,5 +90,5 @@ def add_train(mbs, train: Train, *, ground_marker: int, gravity: float,
 
 
 __all__ = ["BUILDERS", "BodyItems", "BodySensor", "VehicleBuilder", "VehicleItems", "WheelStaticDisplacements",
-           "add_bogie_vehicle", "add_fixed_sprung_mass_wheel", "add_full_vehicle", "add_train", "add_vehicle",
+           "add_articulated_vehicle", "add_bogie_vehicle", "add_fixed_sprung_mass_wheel", "add_full_vehicle", "add_train", "add_vehicle",
            "static_displacements"]

@@ -4,6 +4,7 @@ static wheel loads (pure Python: the Exudyn builders are in :mod:`railexu.model.
 See :mod:`railexu.vehicle.parameters` for the three kinds of vehicle and their conventions, and
 :mod:`railexu.vehicle.train` for the definition of the coupler distance.
 """
+from railexu.vehicle.articulated import ArticulatedVehicle, bogie_loads, carbody_end_forces
 from railexu.vehicle.parameters import (
     BogieFrame,
     BogieVehicle,
@@ -33,8 +34,8 @@ from railexu.vehicle.train import (
     wheel_labels,
 )
 
-__all__ = ["BogieFrame", "BogieVehicle", "Carbody", "FixedSprungMassWheel", "FullVehicle", "Suspension",
-           "Train", "Vehicle", "Wheelset", "axle_offsets", "axle_positions", "first_axle_positions",
+__all__ = ["ArticulatedVehicle", "BogieFrame", "BogieVehicle", "Carbody", "FixedSprungMassWheel", "FullVehicle", "Suspension",
+           "Train", "Vehicle", "Wheelset", "axle_offsets", "axle_positions", "bogie_loads", "carbody_end_forces", "first_axle_positions",
            "load_preset", "preset_names", "primary_static_forces", "secondary_static_forces",
            "static_wheel_loads", "train_from_dict", "unsprung_mass", "vehicle_from_dict", "vehicle_to_dict",
            "vehicle_weight", "wheel_labels"]

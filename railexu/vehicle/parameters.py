@@ -274,10 +274,17 @@ _PARTS = {"primary": Suspension, "secondary": Suspension, "frame": BogieFrame, "
           "carbody": Carbody, "wheelset": Wheelset}
 
 
+def _all_kinds() -> dict[str, type]:
+    """Every vehicle class by kind, the articulated set (:mod:`railexu.vehicle.articulated`) included."""
+    from railexu.vehicle.articulated import ArticulatedVehicle
+
+    return {**_KINDS, ArticulatedVehicle.kind: ArticulatedVehicle}
+
+
 def vehicle_from_dict(data: dict[str, Any], key: str = "[vehicle]") -> Vehicle:
     """A vehicle from a table (a preset file or a scenario table), checked.
 
-    ``kind`` picks the class (``"fixed_sprung_mass"``, ``"bogie"``, ``"full"``); sub-tables
+    ``kind`` picks the class (``"fixed_sprung_mass"``, ``"bogie"``, ``"full"``, ``"articulated"``); sub-tables
     ``carbody``, ``bogie`` (or ``frame`` for a bogie vehicle), ``wheelset``, ``primary``,
     ``secondary`` hold the parts; other keys are the class's own (``bogie_spacing``, ...).
     A bad or missing value raises a :class:`ScenarioError` naming ``key`` and the entry.
@@ -287,9 +294,10 @@ def vehicle_from_dict(data: dict[str, Any], key: str = "[vehicle]") -> Vehicle:
     data = dict(data)
     kind = data.pop("kind", "full")
     data.pop("description", None)
-    cls = _KINDS.get(kind)
+    kinds = _all_kinds()
+    cls = kinds.get(kind)
     if cls is None:
-        raise ScenarioError(f"{key} kind", kind, "one of " + ", ".join(repr(k) for k in _KINDS))
+        raise ScenarioError(f"{key} kind", kind, "one of " + ", ".join(repr(k) for k in kinds))
     allowed = {f.name for f in fields(cls)}
     arguments: dict[str, Any] = {}
     for name, value in data.items():

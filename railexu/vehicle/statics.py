@@ -9,22 +9,31 @@ midpoint of the pivots, pivot spacing L), frame mass m_b, unsprung mass m_w per 
   between its axles);
 - wheel contact force: Q = P + m_w g.
 
-A bogie vehicle has S = its sprung load; the fixed-sprung-mass wheel P = W.
+A bogie vehicle has S = its sprung load; the fixed-sprung-mass wheel P = W; an articulated set
+(Jacobs bogies) see :mod:`railexu.vehicle.articulated`.
 """
 from __future__ import annotations
 
 import numpy as np
 
+from railexu.vehicle.articulated import (
+    ArticulatedVehicle,
+    articulated_primary_forces,
+    articulated_weight,
+    carbody_end_forces,
+)
 from railexu.vehicle.parameters import BogieVehicle, FixedSprungMassWheel, Vehicle
 
 
 def secondary_static_forces(vehicle: Vehicle, gravity: float) -> np.ndarray:
     """Compressive static force in each secondary suspension, front first, N (empty for the
-    fixed-sprung-mass wheel)."""
+    fixed-sprung-mass wheel; for an articulated set each carbody's front and rear end in turn)."""
     if isinstance(vehicle, FixedSprungMassWheel):
         return np.zeros(0)
     if isinstance(vehicle, BogieVehicle):
         return np.array([vehicle.sprung_load])
+    if isinstance(vehicle, ArticulatedVehicle):
+        return carbody_end_forces(vehicle, gravity).ravel()
     weight = vehicle.carbody.mass * gravity
     share = vehicle.carbody.centre_of_mass_offset / vehicle.bogie_spacing
     return np.array([weight * (0.5 + share), weight * (0.5 - share)])
@@ -34,6 +43,8 @@ def primary_static_forces(vehicle: Vehicle, gravity: float) -> np.ndarray:
     """Compressive static force in each primary suspension, leading axle first, N."""
     if isinstance(vehicle, FixedSprungMassWheel):
         return np.array([vehicle.static_load])
+    if isinstance(vehicle, ArticulatedVehicle):
+        return articulated_primary_forces(vehicle, gravity)
     frame = (vehicle.frame if isinstance(vehicle, BogieVehicle) else vehicle.bogie).mass * gravity
     return np.repeat(0.5 * (secondary_static_forces(vehicle, gravity) + frame), 2)
 
@@ -62,5 +73,7 @@ def vehicle_weight(vehicle: Vehicle, gravity: float) -> float:
         return vehicle.static_load + vehicle.unsprung_mass * gravity
     if isinstance(vehicle, BogieVehicle):
         return vehicle.sprung_load + (vehicle.frame.mass + 2 * vehicle.wheelset.unsprung_mass) * gravity
+    if isinstance(vehicle, ArticulatedVehicle):
+        return articulated_weight(vehicle, gravity)
     return (vehicle.carbody.mass + 2 * vehicle.bogie.mass + 4 * vehicle.wheelset.unsprung_mass) * gravity
 

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from railexu.errors import ScenarioError
+from railexu.vehicle.articulated import ArticulatedVehicle, articulated_axle_offsets
 from railexu.vehicle.parameters import (
     FixedSprungMassWheel,
     FullVehicle,
@@ -28,9 +29,11 @@ from railexu.vehicle.parameters import (
 def axle_offsets(vehicle: Vehicle) -> np.ndarray:
     """Axle positions relative to the vehicle's leading axle, m: ``[0, -a, -L, -L - a]`` for a full
     vehicle (a the axle spacing, L the bogie pivot spacing), ``[0, -a]`` for a bogie, ``[0]`` for
-    the fixed-sprung-mass wheel."""
+    the fixed-sprung-mass wheel; ``-j L``, ``-j L - a`` for bogie j of an articulated set."""
     if isinstance(vehicle, FixedSprungMassWheel):
         return np.array([0.0])
+    if isinstance(vehicle, ArticulatedVehicle):
+        return articulated_axle_offsets(vehicle)
     a = vehicle.axle_spacing
     if isinstance(vehicle, FullVehicle):
         spacing = vehicle.bogie_spacing
