@@ -36,3 +36,19 @@ def test_every_wheel_carries_its_own_flat_at_the_same_rolled_distance(short_data
 def test_wheel_only_profiles_are_shared_by_all_wheels(short_data):
     lead, trail = bogie_profiles(short_data, [FLAT])
     assert lead is trail
+
+
+def test_a_train_whose_last_axle_start_rounds_up_gets_a_full_rail_under_every_wheel(short_data):
+    # A coach and a locomotive: axle starts that are no whole number of grid steps apart, so the
+    # last wheel's shift rounds up, one sample past a rail built to the bare span (this raised a
+    # numpy broadcast error when a [[train.wheel]] flat was added to that wheel's signal).
+    del short_data["vehicle"]
+    short_data["train"] = {"speed_kmh": 100.0, "vehicles": ["manchester_coach", "traxx_locomotive"],
+                           "leading_axle_position": 0.0,
+                           "wheel": [{"vehicle": 2, "axle": 4, "profile": FLAT}]}
+    scenario = scenario_from(short_data, profile={"kind": "harmonic", "amplitude": 20e-6, "wavelength": 0.05},
+                             solver={"duration": 0.01})
+    signals = wheel_profiles(scenario, resolve_track(scenario))
+    assert len(signals) == 8
+    for signal in signals:
+        assert len(signal.radius_reduction) == len(signal.position) == len(signals[0].position)

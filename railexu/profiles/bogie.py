@@ -38,8 +38,12 @@ def build_wheel_profiles(profile: Profile, *, starts: list[float], wheel_radius:
         signal = build_profile(profile, length=length, **kwargs)
         return [signal] * len(starts)
     wheel_components = [c for c in profile.components if is_wheel_component(c)]
-    rail = build_profile(Profile(components=rail_components, contact_filter=profile.contact_filter),
-                         length=length + last - first, **kwargs)
+    rail_profile = Profile(components=rail_components, contact_filter=profile.contact_filter)
+    rail = build_profile(rail_profile, length=length + last - first, **kwargs)
+    if len(rail.position) < round((last - first) / rail.step) + math.ceil(length / rail.step - 1e-9) + 2:
+        # the last wheel's start rounded up past the rail's end: one step more of rail (only then,
+        # so that a random rail realisation that fits stays the same)
+        rail = build_profile(rail_profile, length=length + last - first + 2.0 * rail.step, **kwargs)
     wheel = (build_profile(Profile(components=wheel_components, contact_filter=profile.contact_filter),
                            length=length, **kwargs) if wheel_components else None)
     size = math.ceil(length / rail.step - 1e-9) + 2
