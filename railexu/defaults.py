@@ -79,6 +79,9 @@ defaults: dict[str, object] = {
     "post.displacement_reference": 1e-12,  # m, ISO 1683 reference for displacement levels
     "post.acceleration_reference": 1e-6,  # m/s^2, ISO 1683 reference for acceleration levels
     "post.force_reference": 1.0,  # N, force levels dB re 1 N (railway practice; ISO 1683 has 1e-6 N)
+    "analysis.settling_time": "auto",  # s or "auto": the rule of railexu.post.run_analysis
+    "analysis.max_settling_fraction": 0.75,  # 1, an "auto" settling time is capped here: a quarter of the run is left
+    "analysis.spectrum_max_frequency": 5000.0,  # Hz, highest band centre / PSD line of the run's spectra
     "analysis.settling_tolerance": 0.01,  # 1, amplitude left of the slowest mode's free decay
     "analysis.settling_periods": 3,  # at least this many excitation (wheel-passing) periods
     "analysis.passage_distance": 10.0,  # m, passage window: leading axle this far before, last past

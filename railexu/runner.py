@@ -30,7 +30,10 @@ class RunOutcome:
     receiver : dict of str to railexu.post.convolution.ReceiverVelocity
         Per contact model, the rail velocity at the receiver (empty without a receiver).
     spectra : dict of str to (centres_Hz, level_dB)
-        Per contact model, the one-third-octave receiver velocity levels, dB re 1e-9 m/s.
+        Per contact model, the one-third-octave receiver velocity levels over the receiver's
+        window (the passage window clipped to the settled run), dB re 1e-9 m/s.
+    analysis : dict of str to railexu.post.run_analysis.RunAnalysis
+        Per contact model: the settling time, the windows and every measure over them.
     """
 
     scenario: Scenario
@@ -39,6 +42,7 @@ class RunOutcome:
     kernel: Any = None
     receiver: dict[str, Any] = field(default_factory=dict)
     spectra: dict[str, Any] = field(default_factory=dict)
+    analysis: dict[str, Any] = field(default_factory=dict)
 
     def metrics(self, model: str) -> dict[str, Any]:
         """The key numbers of one contact model: the run's, the receiver's, the validity warning."""
@@ -63,16 +67,37 @@ def run_scenario(scenario: Scenario) -> RunOutcome:
 
         results["winkler"].extra.update(winkler_hertz_metrics(results["winkler"], results.get("nonlinear")))
     if scenario.receiver is not None:
-        from railexu.post.receiver import receiver_metrics, receiver_response, receiver_spectrum, track_kernel
+        from railexu.post.receiver import receiver_response, track_kernel
 
         outcome.kernel = track_kernel(scenario.continuous_track)
         for model, result in results.items():
-            velocity = receiver_response(result, scenario.receiver.position, outcome.kernel)
-            outcome.receiver[model] = velocity
-            outcome.spectra[model] = receiver_spectrum(velocity, outcome.kernel)
-            result.extra.update(receiver_metrics(velocity))
-            result.extra.update(_receiver_warning(result, scenario.receiver.position))
+            outcome.receiver[model] = receiver_response(result, scenario.receiver.position, outcome.kernel)
+    _analyse(outcome)
     return outcome
+
+
+def _analyse(outcome: RunOutcome) -> None:
+    """Settling time, windows and measures of every model (:mod:`railexu.post.run_analysis`): the
+    headline numbers of ``Result.extra`` then cover the settled run (forces) and the receiver's
+    window, and say which."""
+    from railexu.post.run_analysis import analyse_run, analysis_summary, force_metrics, receiver_metrics
+
+    for model, result in outcome.results.items():
+        velocity = outcome.receiver.get(model)
+        analysis = analyse_run(outcome.scenario, result, velocity, outcome.kernel)
+        outcome.analysis[model] = analysis
+        result.extra.update(force_metrics(result, analysis))
+        if velocity is not None:
+            spectrum = analysis.receiver.spectra["velocity"]
+            outcome.spectra[model] = (spectrum.centre_Hz, spectrum.level_dB)
+            result.extra.update(receiver_metrics(analysis, velocity.receiver_position))
+            result.extra.update(_receiver_warning(result, velocity.receiver_position))
+        if analysis.settling.warning:
+            result.extra["settling_warning"] = analysis.settling.warning
+        coverage = [w for w in analysis.warnings if w != analysis.settling.warning]
+        if coverage:
+            result.extra["window_warning"] = "; ".join(coverage)
+        result.extra["analysis"] = analysis_summary(analysis)
 
 
 #: A peak contact force over this multiple of the static contact force is far outside the physics

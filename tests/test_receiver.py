@@ -90,7 +90,11 @@ def test_run_on_the_continuous_track_writes_fit_receiver_and_spectrum(tmp_path):
         assert next(csv.reader(f)) == ["time_s", "rail_velocity_m_s", "wheel1_m_s", "wheel2_m_s"]
     with open(out / "linear" / "receiver_spectrum.csv") as f:
         rows = list(csv.reader(f))
-    assert rows[0] == ["band_centre_Hz", "nominal_centre_Hz", "level_dB_re_1e-9_m_s"]
+    assert rows[0] == ["band_centre_Hz", "nominal_centre_Hz", "level_dB_re_1e-9_m_s",
+                       "acceleration_level_dB_re_1e-6_m_s2"]
+    with open(out / "linear" / "contact_force_spectrum.csv") as f:
+        assert next(csv.reader(f)) == ["band_centre_Hz", "nominal_centre_Hz", "vehicle1_axle1_level_dB_re_1_N",
+                                       "vehicle2_axle1_level_dB_re_1_N"]
     centres = [float(r[0]) for r in rows[1:]]
     # IEC 61260-1 base-10 band centres: 1000 * 10^(n/10)
     n = [10 * math.log10(c / 1000.0) for c in centres]

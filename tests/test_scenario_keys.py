@@ -62,6 +62,10 @@ def _two_coaches(d):
     return d
 
 
+def _receiver(d):
+    return {**_continuous(d), "receiver": {"position": 5.0}}
+
+
 def _profile(**table):
     def build(d):
         d["profile"] = dict(table)
@@ -227,6 +231,9 @@ def cases(f: dict[str, str]) -> dict[str, tuple]:
             {"vehicle": 1, "axle": 2, "profile": {"kind": "flat", "depth": 1e-3, "length": 0.05}}]),
         "Receiver.position": (lambda d: {**_continuous(d), "receiver": {"position": 5.0}},
                               lambda d: {**_continuous(d), "receiver": {"position": 6.0}}),
+        "Analysis.settling_time_s": _with(_two_dof, "analysis", "settling_time_s", 0.01),
+        "Analysis.passage_distance_before_m": _with(_receiver, "analysis", "passage_distance_before_m", 5.0),
+        "Analysis.passage_distance_after_m": _with(_receiver, "analysis", "passage_distance_after_m", 5.0),
     }
 
 
@@ -255,7 +262,7 @@ def test_every_accepted_key_changes_the_parsed_scenario(name, tmp_path, default_
 
 def test_scenario_sections_are_the_scenario_dataclass_fields():
     assert list(section_classes()) == ["vehicle", "track", "train", "slab", "contact", "profile", "solver",
-                                       "bogie", "receiver"]
+                                       "bogie", "receiver", "analysis"]
 
 
 def test_wheel_radius_in_contact_is_refused_and_pointed_to_vehicle(default_data):

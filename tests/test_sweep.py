@@ -162,7 +162,7 @@ def test_known_metric_names_are_what_runs_produce(short_data):
 
 def test_results_csv_has_one_row_per_case_with_parameters_metrics_status_and_wall_time(serial, four):
     from railexu.scenario import load_scenario
-    from railexu.simulation import simulate
+    from railexu.runner import run_scenario
 
     rows = read_csv(serial)
     assert list(rows[0]) == ["case", "vehicle.speed_kmh", "profile.amplitude", *METRIC_NAMES,
@@ -174,7 +174,7 @@ def test_results_csv_has_one_row_per_case_with_parameters_metrics_status_and_wal
     scenario = load_scenario(four / "base.toml")
     scenario.vehicle.speed = 120.0 / 3.6
     scenario.profile.components[0].amplitude = 80e-6
-    metrics = simulate(scenario, "nonlinear").metrics()
+    metrics = run_scenario(scenario).metrics("nonlinear")  # over the settled run, as summary.json
     assert float(rows[3]["max_contact_force_N"]) == metrics["max_contact_force_N"]
     assert float(rows[3]["time_out_of_contact_s"]) == metrics["time_out_of_contact_s"] > 0.0
     assert float(rows[0]["profile.rms_m"]) == pytest.approx(10e-6 / 2**0.5, rel=2e-2)

@@ -39,6 +39,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     outcome = run_scenario(scenario)
     out = write_run(outcome, out, overwrite=args.overwrite)
     print(f"results written to {out}")
+    from railexu.post.run_analysis import window_lines
+
+    for line in window_lines(next(iter(outcome.analysis.values()))):
+        print(f"  {line}")
     for model in outcome.results:
         m = outcome.metrics(model)
         lost = m.get("time_out_of_contact_s", m.get("time_in_tension_s"))
@@ -49,10 +53,14 @@ def cmd_run(args: argparse.Namespace) -> int:
             level = m["receiver_velocity_level_dB"]
             level = (f"{level:.1f} dB re 1e-9 m/s" if math.isfinite(level)
                      else "no level (the receiver sees no signal)")
+            fast = m["analysis"]["receiver"].get("mtvv_velocity_125ms_fast_m_s")
             line += (f", RMS rail velocity at {m['receiver_position_m']:g} m "
                      f"{m['rms_receiver_velocity_m_s'] * 1e3:.3f} mm/s ({level})")
+            if isinstance(fast, float) and math.isfinite(fast):
+                line += f", max 0.125 s fast RMS {fast * 1e3:.3f} mm/s"
         print(line)
-        for warning in ("linear_validity_warning", "force_warning", "receiver_warning"):
+        for warning in ("linear_validity_warning", "force_warning", "receiver_warning", "settling_warning",
+                        "window_warning"):
             if m.get(warning):
                 print(f"  {m[warning]}")
     return 0

@@ -66,9 +66,15 @@ def force_figure(outcomes: dict[str, Any], panels: tuple[str, str], out_dir: Pat
 
 def paper_figures(outcomes: dict[str, Any], out_dir: Path) -> dict[str, list[Path]]:
     """Figures 1-3 as PNG and PDF in ``out_dir``."""
-    figure2 = receiver_velocity_figure(outcomes["2"].receiver,
+    bogie = outcomes["2"]
+    passage = next((a.passage for a in bogie.analysis.values() if a.passage is not None), None)
+    position = next(iter(bogie.receiver.values())).receiver_position
+    figure2 = receiver_velocity_figure(bogie.receiver,
                                        [out_dir / "figure2_receiver_velocity.png",
-                                        out_dir / "figure2_receiver_velocity.pdf"])
+                                        out_dir / "figure2_receiver_velocity.pdf"], passage=passage,
+                                       title=f"Figure 2 - rail velocity at a fixed point ({position:g} m) as a bogie "
+                                             "passes, random profile: nonlinear (left) and linear (right) Hertz; "
+                                             "dotted: axle passages, shaded: passage window")
     return {
         "figure1": force_figure(outcomes, ("1a", "1b"), out_dir, "figure1_contact_force",
                                 "Figure 1 - contact force, ballasted track: nonlinear (top) and linear (bottom) Hertz"),

@@ -1,4 +1,4 @@
-"""Receiver outputs: the rail velocity time history, its one-third-octave spectrum, figures."""
+"""Receiver outputs: the rail velocity, displacement and acceleration, running RMS, spectra, figures."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from railexu.bands import nominal_centre
-from railexu.export.figures import LABELS, plt, save_figure
+from railexu.export.figures import LABELS, band_levels_plot, level_floor_dB, plt, save_figure, shade_settling
 from railexu.export.tables import write_csv
 
 
@@ -17,40 +17,126 @@ def write_receiver_velocity(velocity, path: Path) -> Path:
                      [velocity.time, velocity.velocity, *velocity.shares])
 
 
-def write_receiver_spectrum(spectrum: tuple[np.ndarray, np.ndarray], path: Path) -> Path:
-    """receiver_spectrum.csv: band_centre_Hz (exact), nominal_centre_Hz, level_dB_re_1e-9_m_s."""
+def write_receiver_spectrum(spectrum: tuple[np.ndarray, np.ndarray], path: Path,
+                            acceleration_dB: np.ndarray | None = None) -> Path:
+    """receiver_spectrum.csv: band_centre_Hz (exact), nominal_centre_Hz, level_dB_re_1e-9_m_s
+    (velocity) and, when given, acceleration_level_dB_re_1e-6_m_s2 (same bands)."""
     centres, levels = spectrum
-    return write_csv(path, ["band_centre_Hz", "nominal_centre_Hz", "level_dB_re_1e-9_m_s"],
-                     [centres, [nominal_centre(c) for c in centres], levels])
+    columns = ["band_centre_Hz", "nominal_centre_Hz", "level_dB_re_1e-9_m_s"]
+    data = [centres, [nominal_centre(c) for c in centres], levels]
+    if acceleration_dB is not None:
+        columns.append("acceleration_level_dB_re_1e-6_m_s2")
+        data.append(acceleration_dB)
+    return write_csv(path, columns, data)
 
 
-def receiver_velocity_figure(velocities: dict, path: Path | list[Path]) -> list[Path]:
-    """Rail velocity at the receiver, one panel per contact model side by side (the paper's Fig. 2)."""
-    fig, axes = plt.subplots(1, len(velocities), figsize=(5.0 * len(velocities), 3.4), sharey=True,
+def write_receiver_motion(measures, path: Path) -> Path:
+    """receiver_motion.csv over the settled run: time_s, displacement_m (from the first sample),
+    velocity_m_s, acceleration_m_s2 and the running RMS values (1 s linear, 0.125 s exponential
+    'fast') of velocity and acceleration (``nan`` before a whole 1 s has passed)."""
+    settled = measures.settled
+    columns = ["time_s", "displacement_m", "velocity_m_s", "acceleration_m_s2"]
+    data = [settled.time_s, *settled.values]
+    for key, unit in (("velocity", "m_s"), ("acceleration", "m_s2")):
+        for label in ("linear", "fast"):
+            series = measures.running[f"{key}_{label}"]
+            tag = f"{series.time_constant_s:g}s" if series.time_constant_s >= 1 else f"{series.time_constant_s * 1e3:g}ms"
+            columns.append(f"running_rms_{key}_{tag}_{label}_{unit}")
+            data.append(series.rms)
+    return write_csv(path, columns, data)
+
+
+def write_receiver_psd(measures, path: Path, max_frequency_Hz: float) -> Path:
+    """receiver_psd.csv: frequency_Hz, velocity_psd_m2_s2_Hz, acceleration_psd_m2_s4_Hz (Welch,
+    over the receiver's window, lines up to ``max_frequency_Hz``)."""
+    velocity, acceleration = measures.psd["velocity"], measures.psd["acceleration"]
+    keep = velocity.frequency_Hz <= max_frequency_Hz
+    return write_csv(path, ["frequency_Hz", "velocity_psd_m2_s2_Hz", "acceleration_psd_m2_s4_Hz"],
+                     [velocity.frequency_Hz[keep], velocity.psd[keep], acceleration.psd[keep]])
+
+
+def _mark_passage(ax, passage, first: bool) -> None:
+    """Shade the passage window and draw a line where each axle passes the receiver."""
+    if passage is None:
+        return
+    ax.axvspan(passage.start_s, passage.end_s, color="tab:green", alpha=0.07, lw=0,
+               label="passage window" if first else None)
+    for i, t in enumerate(passage.axle_pass_times_s):
+        ax.axvline(t, color="tab:red", lw=0.6, ls=":", label="axle passes" if first and i == 0 else None)
+
+
+def receiver_velocity_figure(velocities: dict, path: Path | list[Path], passage=None,
+                             title: str | None = None) -> list[Path]:
+    """Rail velocity at the receiver, one panel per contact model side by side (the paper's Fig. 2),
+    with the passage window shaded and each axle's passage marked when ``passage`` is given."""
+    fig, axes = plt.subplots(1, len(velocities), figsize=(5.0 * len(velocities), 3.6), sharey=True,
                              squeeze=False)
-    for ax, (model, v) in zip(axes[0], velocities.items()):
+    for i, (ax, (model, v)) in enumerate(zip(axes[0], velocities.items())):
+        _mark_passage(ax, passage, i == 0)
         ax.plot(v.time, v.velocity * 1e3, lw=0.6)
         ax.set_title(f"{LABELS.get(model, model)}, receiver at {v.receiver_position:g} m", fontsize=10)
         ax.set_xlabel("time (s)")
+        ax.set_xlim(v.time[0], v.time[-1])
         ax.grid(alpha=0.3)
-    axes[0, 0].set_ylabel("rail velocity (mm/s)")
+    axes[0, 0].set_ylabel("vertical rail velocity (mm/s)")
+    if passage is not None:
+        axes[0, 0].legend(fontsize=7, loc="lower left")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def receiver_motion_figure(measures, passage, settling_s: float, model: str, path: Path | list[Path]) -> list[Path]:
+    """Displacement, velocity and acceleration at the receiver with the running RMS values of
+    velocity and acceleration, the settling time shaded, the passage and the axles marked."""
+    t = measures.time_s
+    panels = [("displacement_m", "displacement (µm)", 1e6, None),
+              ("velocity_m_s", "velocity (mm/s)", 1e3, "velocity"),
+              ("acceleration_m_s2", "acceleration (m/s²)", 1.0, "acceleration")]
+    fig, axes = plt.subplots(3, 1, figsize=(7.5, 7.2), sharex=True)
+    for i, (ax, (key, label, scale, running)) in enumerate(zip(axes, panels)):
+        shade_settling(ax, settling_s, float(t[0]))
+        _mark_passage(ax, passage, i == 0)
+        ax.plot(t, measures.signals[key] * scale, lw=0.5, color="0.35", label=label.split(" (")[0])
+        if running:
+            for suffix, style in (("fast", "-"), ("linear", "--")):
+                series = measures.running[f"{running}_{suffix}"]
+                name = ("running RMS 0.125 s fast" if suffix == "fast"
+                        else f"running RMS {series.time_constant_s:g} s")
+                ax.plot(series.time_s, series.rms * scale, lw=1.1, ls=style, label=name)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6, loc="upper right", ncol=2)
+    axes[0].set_title(f"receiver at {passage.receiver_position_m:g} m, {LABELS.get(model, model)}"
+                      if passage is not None else LABELS.get(model, model), fontsize=10)
+    axes[-1].set_xlabel("time (s)")
     fig.tight_layout()
     return save_figure(fig, path)
 
 
 def receiver_spectrum_figure(spectra: dict, path: Path | list[Path]) -> list[Path]:
-    """One-third-octave band velocity levels as bars, the contact models side by side."""
-    fig, ax = plt.subplots(figsize=(8.0, 3.6))
-    width = 0.8 / len(spectra)
-    for i, (model, (centres, levels)) in enumerate(spectra.items()):
-        index = np.arange(len(centres))
-        ax.bar(index + (i - (len(spectra) - 1) / 2) * width, np.nan_to_num(levels, neginf=0.0), width,
-               label=LABELS.get(model, model))
-    labels = [f"{nominal_centre(c):g}" for c in centres]
-    ax.set_xticks(np.arange(len(centres))[::2], labels[::2], rotation=90, fontsize=7)
-    ax.set_xlabel("one-third-octave band centre (Hz)")
-    ax.set_ylabel("velocity level (dB re 1e-9 m/s)")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3, axis="y")
+    """One-third-octave band levels of the receiver velocity (dB re 1e-9 m/s) and acceleration
+    (dB re 1e-6 m/s²), drawn from a floor, the contact models on one axis.
+
+    Parameters
+    ----------
+    spectra : dict
+        Per contact model, ``{"velocity": ThirdOctaveSpectrum, "acceleration": ThirdOctaveSpectrum}``
+        (:attr:`railexu.post.measures.ReceiverMeasures.spectra`).
+    path : Path or list of Path
+        Where to save (PNG, PDF, ...).
+    """
+    fig, axes = plt.subplots(1, 2, figsize=(10.0, 3.8), squeeze=False)
+    for ax, (name, unit) in zip(axes[0], (("velocity", "dB re 1e-9 m/s"), ("acceleration", "dB re 1e-6 m/s²"))):
+        floor = level_floor_dB([s[name].level_dB for s in spectra.values()])
+        for model, s in spectra.items():
+            band_levels_plot(ax, s[name].centre_Hz, s[name].level_dB, floor, label=LABELS.get(model, model))
+        first = next(iter(spectra.values()))[name]
+        ax.set_title(f"{name} at the receiver, {first.start_s:.3g} .. {first.end_s:.3g} s", fontsize=10)
+        ax.set_xlabel("one-third-octave band centre frequency (Hz)")
+        ax.set_ylabel(f"{name} level ({unit})")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8)
     fig.tight_layout()
     return save_figure(fig, path)

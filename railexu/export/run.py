@@ -11,9 +11,12 @@ import exudyn as exu
 import railexu
 from railexu.export.figures import bodies_figure, contact_force_figure, wheel_forces_figure
 from railexu.export.folder import atomic_folder
-from railexu.export.receiver import (receiver_spectrum_figure, receiver_velocity_figure,
-                                     write_receiver_spectrum, write_receiver_velocity)
+from railexu.export.receiver import (receiver_motion_figure, receiver_spectrum_figure, receiver_velocity_figure,
+                                     write_receiver_motion, write_receiver_psd, write_receiver_spectrum,
+                                     write_receiver_velocity)
+from railexu.export.force_spectra import force_spectrum_figure, write_force_psd, write_force_spectrum
 from railexu.export.tables import write_bodies, write_json, write_time_history
+from railexu.post.run_analysis import spectra_summary
 
 
 def versions() -> dict[str, str]:
@@ -34,6 +37,7 @@ def summary(outcome, model: str) -> dict[str, Any]:
                     else result.profiles[0].info),
         "scenario": outcome.scenario.to_dict(),
         "versions": versions(),
+        **({"spectra": spectra_summary(outcome.analysis[model])} if model in outcome.analysis else {}),
     }
 
 
@@ -76,14 +80,43 @@ def write_model_folder(outcome, model: str, folder: Path) -> list[Path]:
         paths.append(write_bodies(folder / "bodies.csv", result))
         paths += bodies_figure(result, folder / "bodies.png")
     paths.append(write_json(folder / "summary.json", summary(outcome, model)))
-    paths += contact_force_figure({model: result}, folder / "contact_force.png")
+    analysis = outcome.analysis.get(model)
+    settling = analysis.settling.time_s if analysis is not None else None
+    paths += contact_force_figure({model: result}, folder / "contact_force.png", settling_s=settling)
     if len(result.wheels) > 1:
         paths += wheel_forces_figure(result, folder / "contact_force_wheels.png")
+    if analysis is not None:
+        paths += _analysis_files(analysis, model, folder)
     if model in outcome.receiver:
         paths.append(write_receiver_velocity(outcome.receiver[model], folder / "receiver_velocity.csv"))
-        paths.append(write_receiver_spectrum(outcome.spectra[model], folder / "receiver_spectrum.csv"))
-        paths += receiver_spectrum_figure({model: outcome.spectra[model]}, folder / "receiver_spectrum.png")
     return paths
+
+
+def _analysis_files(analysis, model: str, folder: Path) -> list[Path]:
+    """The spectra (contact force per wheel; with a receiver, its velocity and acceleration) as
+    CSV and figures, and the receiver's motion with its running RMS values."""
+    from railexu.defaults import defaults
+
+    top = defaults["analysis.spectrum_max_frequency"]
+    paths = [write_force_spectrum(analysis.forces, folder / "contact_force_spectrum.csv"),
+             write_force_psd(analysis.forces, folder / "contact_force_psd.csv", top)]
+    paths += force_spectrum_figure(analysis.forces, model, folder / "contact_force_spectrum.png")
+    receiver = analysis.receiver
+    if receiver is not None:
+        velocity, acceleration = receiver.spectra["velocity"], receiver.spectra["acceleration"]
+        paths.append(write_receiver_spectrum((velocity.centre_Hz, velocity.level_dB),
+                                             folder / "receiver_spectrum.csv", acceleration.level_dB))
+        paths.append(write_receiver_psd(receiver, folder / "receiver_psd.csv", top))
+        paths.append(write_receiver_motion(receiver, folder / "receiver_motion.csv"))
+        paths += receiver_spectrum_figure({model: receiver.spectra}, folder / "receiver_spectrum.png")
+        paths += receiver_motion_figure(receiver, analysis.passage, analysis.settling.time_s, model,
+                                        folder / "receiver_motion.png")
+    return paths
+
+
+def _passage(outcome):
+    """The passage window of the run (the same for every contact model), or None."""
+    return next((a.passage for a in outcome.analysis.values() if a.passage is not None), None)
 
 
 def write_run(outcome, out_dir: str | Path, *, overwrite: bool = False) -> Path:
@@ -102,14 +135,16 @@ def write_run(outcome, out_dir: str | Path, *, overwrite: bool = False) -> Path:
         if len(models) == 1:
             write_model_folder(outcome, models[0], work)
             if outcome.receiver:
-                receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png")
+                receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png", passage=_passage(outcome))
         else:
             for model in models:
                 write_model_folder(outcome, model, work / model)
-            contact_force_figure(outcome.results, work / "contact_force.png")
+            contact_force_figure(outcome.results, work / "contact_force.png",
+                                 settling_s=next(iter(outcome.analysis.values())).settling.time_s)
             if outcome.receiver:
-                receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png")
-                receiver_spectrum_figure(outcome.spectra, work / "receiver_spectrum.png")
+                receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png", passage=_passage(outcome))
+                receiver_spectrum_figure({m: a.receiver.spectra for m, a in outcome.analysis.items()},
+                                         work / "receiver_spectrum.png")
             write_json(work / "summary.json", {"contact_models": models,
                                                **{m: outcome.metrics(m) for m in models},
                                                "versions": versions()})

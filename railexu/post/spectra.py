@@ -125,6 +125,8 @@ def third_octave_spectrum(time_s: np.ndarray, values: np.ndarray, reference: flo
     Returns
     -------
     ThirdOctaveSpectrum
+        With no band (empty arrays) when the record is too short for any band in the range
+        (a band needs :data:`MIN_LINES_PER_BAND` periodogram lines: 8.67/duration Hz and up).
     """
     t = np.asarray(time_s, dtype=float)
     step = (t[-1] - t[0]) / (t.size - 1)
@@ -132,9 +134,11 @@ def third_octave_spectrum(time_s: np.ndarray, values: np.ndarray, reference: flo
     t, x = t[:used], np.asarray(values, dtype=float)[:used]
     default_low, default_high = resolvable_band_range(t.size * step, step, high_Hz)
     low = default_low if low_Hz is None else low_Hz
-    if band_numbers(low, default_high).size == 0:
-        raise ValueError(f"no one-third-octave band between {low:.4g} and {default_high:.4g} Hz: "
-                         f"a {t.size * step:.4g} s record sampled every {step:.4g} s is too short")
+    if not low <= default_high or band_numbers(low, default_high).size == 0:
+        # a record too short for the lowest band the range allows: no band, stated by empty arrays
+        empty = np.array([], dtype=float)
+        return ThirdOctaveSpectrum(centre_Hz=empty, nominal_Hz=empty, level_dB=empty, reference=float(reference),
+                                   unit=unit, start_s=float(t[0]), end_s=float(t[-1]))
     centres, level = band_levels(x, step, low, default_high, reference)
     nominal = np.array([nominal_centre(c) for c in centres])
     return ThirdOctaveSpectrum(centre_Hz=centres, nominal_Hz=nominal, level_dB=level,

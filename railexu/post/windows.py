@@ -28,9 +28,9 @@ A train runs in +x at constant speed ``v``; its axles are at ``x_i`` at t = 0. T
 window at a receiver ``x_r`` runs from the time the leading axle is ``distance`` before the
 receiver to the time the last axle is ``distance`` past it::
 
-    t_start = (x_r - distance - max(x_i)) / v,     t_end = (x_r + distance - min(x_i)) / v
+    t_start = (x_r - d_before - max(x_i)) / v,     t_end = (x_r + d_after - min(x_i)) / v
 
-Default distance 10 m (``defaults["analysis.passage_distance"]``): the quasi-static deflection
+(``[analysis] passage_distance_before_m`` and ``passage_distance_after_m``). Default distance 10 m (``defaults["analysis.passage_distance"]``): the quasi-static deflection
 under a load decays as ``exp(-beta*x)`` with ``beta = (k/(4EI))**0.25`` ~ 1 1/m on ballasted
 track (< 1e-4 of its peak at 10 m), and the propagating waves lose at least 10 dB over 10 m for
 track decay rates above 1 dB/m, i.e. the window edges lie ~10 dB or more below the peak, the
@@ -112,9 +112,9 @@ def settling_time(natural_frequency_Hz: float | np.ndarray, damping_ratio: float
     ------
     ScenarioError
         A mode without damping (it never settles) or no input giving a time: the message asks for
-        ``[analysis] settling_time`` to be set.
+        ``[analysis] settling_time_s`` to be set.
     """
-    key = "[analysis] settling_time"
+    key = "[analysis] settling_time_s"
     if not 0.0 < tolerance < 1.0:
         raise ValueError(f"settling tolerance must lie in (0, 1), got {tolerance!r}")
     f = np.atleast_1d(np.asarray(natural_frequency_Hz, dtype=float))
@@ -174,20 +174,29 @@ class PassageWindow(AnalysisWindow):
     axle_pass_by_time_s : float
         Time between the leading and the last axle passing the receiver, s (0 for one axle);
         the T_p of ISO 3095's transit exposure level, taken between axles.
+    distance_after_m : float
+        How far past the receiver the last axle is at the window's end, m (``distance_m`` is then
+        the distance before it only).
+    axle_pass_times_s : tuple of float
+        Time each axle passes the receiver, s, in the order of the positions given.
     """
 
     receiver_position_m: float = 0.0
     distance_m: float = 0.0
     axle_pass_by_time_s: float = 0.0
+    distance_after_m: float = 0.0
+    axle_pass_times_s: tuple[float, ...] = ()
 
     def to_dict(self) -> dict[str, float | str]:
         """The window and how it was defined, for summary.json."""
         return {**super().to_dict(), "receiver_position_m": self.receiver_position_m,
-                "distance_m": self.distance_m, "axle_pass_by_time_s": self.axle_pass_by_time_s}
+                "distance_before_m": self.distance_m, "distance_after_m": self.distance_after_m,
+                "axle_pass_by_time_s": self.axle_pass_by_time_s}
 
 
 def passage_window(axle_positions_m: np.ndarray, speed_m_s: float, receiver_position_m: float,
-                   distance_m: float = defaults["analysis.passage_distance"]) -> PassageWindow:
+                   distance_m: float = defaults["analysis.passage_distance"],
+                   distance_after_m: float | None = None) -> PassageWindow:
     """Passage window of a train running in +x at constant speed past a receiver.
 
     Parameters
@@ -199,7 +208,10 @@ def passage_window(axle_positions_m: np.ndarray, speed_m_s: float, receiver_posi
     receiver_position_m : float
         Receiver position, m.
     distance_m : float
-        Distance before/after the receiver, m (>= 0).
+        Distance of the leading axle before the receiver at the start, m (>= 0); also the last
+        axle's past it at the end unless ``distance_after_m`` is given.
+    distance_after_m : float, optional
+        Distance of the last axle past the receiver at the end, m (>= 0).
 
     Returns
     -------
@@ -209,14 +221,19 @@ def passage_window(axle_positions_m: np.ndarray, speed_m_s: float, receiver_posi
     """
     if not speed_m_s > 0.0:
         raise ScenarioError("[vehicle] speed", speed_m_s, "a speed > 0 (m/s) for a passage window")
+    after = distance_m if distance_after_m is None else distance_after_m
     if not distance_m >= 0.0:
-        raise ScenarioError("[analysis] passage_distance", distance_m, "a distance >= 0 (m)")
+        raise ScenarioError("[analysis] passage_distance_before_m", distance_m, "a distance >= 0 (m)")
+    if not after >= 0.0:
+        raise ScenarioError("[analysis] passage_distance_after_m", after, "a distance >= 0 (m)")
     x = np.atleast_1d(np.asarray(axle_positions_m, dtype=float))
     lead, last = float(x.max()), float(x.min())
     return PassageWindow(start_s=(receiver_position_m - distance_m - lead) / speed_m_s,
-                         end_s=(receiver_position_m + distance_m - last) / speed_m_s,
+                         end_s=(receiver_position_m + after - last) / speed_m_s,
                          name="passage", receiver_position_m=float(receiver_position_m),
-                         distance_m=float(distance_m), axle_pass_by_time_s=(lead - last) / speed_m_s)
+                         distance_m=float(distance_m), axle_pass_by_time_s=(lead - last) / speed_m_s,
+                         distance_after_m=float(after),
+                         axle_pass_times_s=tuple(float(t) for t in (receiver_position_m - x) / speed_m_s))
 
 
 @dataclass
@@ -283,7 +300,7 @@ def window_signal(time_s: np.ndarray, values: np.ndarray, settling_time_s: float
     t = np.asarray(time_s, dtype=float)
     v = np.asarray(values)
     if settling_time_s < 0.0:
-        raise ScenarioError("[analysis] settling_time", settling_time_s, "a time >= 0 (s)")
+        raise ScenarioError("[analysis] settling_time_s", settling_time_s, "a time >= 0 (s)")
     half_step = 0.5 * (t[1] - t[0]) if t.size > 1 else 0.0
     settled_start = t[0] + settling_time_s
     requested = window if window is not None else AnalysisWindow(settled_start, float(t[-1]), "settled")
@@ -291,7 +308,7 @@ def window_signal(time_s: np.ndarray, values: np.ndarray, settling_time_s: float
     end = min(requested.end_s, float(t[-1]))
     inside = (t >= start - half_step) & (t <= end + half_step)
     if np.count_nonzero(inside) < 2:
-        raise ScenarioError("[analysis] settling_time", settling_time_s,
+        raise ScenarioError("[analysis] settling_time_s", settling_time_s,
                             f"a time leaving samples in the {requested.name} window "
                             f"{requested.start_s:.4g} .. {requested.end_s:.4g} s of a run "
                             f"{t[0]:.4g} .. {t[-1]:.4g} s (lengthen the run or shorten the settling)")

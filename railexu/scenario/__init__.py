@@ -11,6 +11,7 @@ A scenario file is parsed once by :func:`load_scenario` (or :func:`parse_scenari
 check on the user's input happens there, and a bad value raises :class:`railexu.errors.ScenarioError`
 naming ``[section] key``, the value and what is allowed.
 """
+from railexu.scenario.analysis import Analysis
 from railexu.scenario.parse import BUILTIN_SPECTRA, load_scenario, parse_scenario
 from railexu.scenario.reader import _Table, read_text, read_toml
 from railexu.scenario.train import TrainSection, WheelIrregularity, train_of
@@ -21,7 +22,7 @@ from railexu.scenario.sections import (COMPONENTS, Bogie, Contact, ContinuousTra
                                        from_defaults, input_keys, section_classes, sections_with_key)
 
 __all__ = [
-    "BUILTIN_SPECTRA", "COMPONENTS", "Bogie", "Contact", "ContinuousTrack", "CorrugationComponent",
+    "Analysis", "BUILTIN_SPECTRA", "COMPONENTS", "Bogie", "Contact", "ContinuousTrack", "CorrugationComponent",
     "FlatComponent", "HarmonicComponent", "MeasuredComponent", "Profile", "ProfileComponent",
     "RandomComponent", "Receiver", "SampledComponent", "Scenario", "Slab", "Solver", "TwoDofTrack",
     "Vehicle", "PaperWheel", "WheelRow", "_Table", "default_of", "from_defaults", "input_keys", "load_scenario", "parse_scenario",

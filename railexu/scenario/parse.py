@@ -17,6 +17,7 @@ import numpy as np
 
 from railexu.defaults import defaults
 from railexu.errors import ScenarioError
+from railexu.scenario.analysis import parse_analysis
 from railexu.scenario.train import parse_train
 from railexu.scenario.reader import _Table, read_toml
 from railexu.scenario.sections import (COMPONENTS, WheelRow, Contact, ContinuousTrack, CorrugationComponent,
@@ -79,9 +80,10 @@ def parse_scenario(data: dict[str, Any], base: Path | str = ".") -> Scenario:
     profile = _profile(data.get("profile", {}), base, "profile", wheel_radius)
     bogie = _bogie(data.get("bogie", {}), base, wheel_radius)
     receiver = _receiver(data.get("receiver"), continuous)
+    analysis = parse_analysis(data.get("analysis", {}), solver.duration, receiver is not None)
     return Scenario(vehicle=vehicle, train=train, track=track, continuous_track=continuous, support=support,
                     slab=slab, contact=contact, profile=profile, solver=solver, bogie=bogie,
-                    receiver=receiver)
+                    receiver=receiver, analysis=analysis)
 
 
 def _solver(table: Any) -> Solver:

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, ClassVar
 
+from railexu.scenario.analysis import Analysis
 from railexu.scenario.train import TrainSection
 
 from railexu.scenario.components import (COMPONENTS, CorrugationComponent, FlatComponent,  # noqa: F401
@@ -330,6 +331,7 @@ class Scenario:
     solver: Solver
     bogie: WheelRow = field(default_factory=WheelRow)
     receiver: Receiver | None = None
+    analysis: Analysis = field(default_factory=Analysis)
     source: Path | None = field(default=None, metadata={"section": None})
 
     @property

@@ -97,7 +97,7 @@ def case_metrics(outcome: Any) -> dict[str, float]:
 
     numbers: dict[str, float] = {}
     for model in outcome.results:
-        flat = dict(_numbers(summary(outcome, model)))
+        flat = dict(_numbers({k: v for k, v in summary(outcome, model).items() if k != "spectra"}))
         numbers.update({f"{model}.{k}": v for k, v in flat.items()})
         if len(outcome.results) == 1:
             numbers.update(flat)
