@@ -24,6 +24,7 @@ from railexu.defaults import harmonic_scenario_path
 from railexu.model.joints import WheelAttachment
 from railexu.model.train import add_train_on_two_dof_tracks
 from railexu.model.vehicle import BodyItems, VehicleItems, static_displacements
+from railexu.post.run_analysis import analyse_run, force_metrics
 from railexu.scenario import train_of
 from railexu.simulation import resolve_track, solve, wheel_profiles
 from railexu.vehicle import first_axle_positions
@@ -87,9 +88,14 @@ def main(path: str | None = None):
     items = build_with_frames(mbs, scenario)
     mbs.Assemble()
     result = solve(mbs, scenario, items)
-    m = result.metrics()
+    # the numbers over the settled run, as railexu run gives them (the start-up transient excluded;
+    # the settling rule takes the paper's wheel: give [analysis] settling_time_s for the frame's modes)
+    analysis = analyse_run(scenario, result)
+    m = force_metrics(result, analysis)
+    window = m["metrics_window"]
     print(f"with a {FRAME_MASS:.0f} kg bogie frame: max contact force {m['max_contact_force_N'] / 1e3:.2f} kN, "
-          f"min {m['min_contact_force_N'] / 1e3:.2f} kN")
+          f"min {m['min_contact_force_N'] / 1e3:.2f} kN over {window['start_s']:.4g} .. {window['end_s']:.4g} s "
+          f"({analysis.settling.reason})")
     return result
 
 

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from railexu.bands import nominal_centre
-from railexu.export.figures import LABELS, plt, save_figure
+from railexu.export.figures import LABELS, plt, save_figure, shade_settling
 from railexu.export.receiver import receiver_velocity_figure
 
 #: Scenario files (in models/) of each figure panel.
@@ -49,6 +49,8 @@ def force_figure(outcomes: dict[str, Any], panels: tuple[str, str], out_dir: Pat
         for row, model in enumerate(MODELS):
             result = outcome.results[model]
             ax = axes[row, col]
+            if model in outcome.analysis:
+                shade_settling(ax, outcome.analysis[model].settling.time_s, float(result.time[0]))
             ax.plot(result.time, result.contact_force / 1e3, lw=0.7)
             ax.axhline(result.statics.contact_force / 1e3, color="0.6", lw=0.6, ls="--")
             ax.axhline(0.0, color="0.3", lw=0.5)
@@ -72,9 +74,9 @@ def paper_figures(outcomes: dict[str, Any], out_dir: Path) -> dict[str, list[Pat
     figure2 = receiver_velocity_figure(bogie.receiver,
                                        [out_dir / "figure2_receiver_velocity.png",
                                         out_dir / "figure2_receiver_velocity.pdf"], passage=passage,
-                                       title=f"Figure 2 - rail velocity at a fixed point ({position:g} m) as a bogie "
-                                             "passes, random profile: nonlinear (left) and linear (right) Hertz; "
-                                             "dotted: axle passages, shaded: passage window")
+                                       settling_s=next(iter(bogie.analysis.values())).settling.time_s,
+                                       title=f"Figure 2 - rail velocity {position:g} m down the track as a bogie "
+                                             "passes, ballasted track: nonlinear (left) and linear (right) Hertz")
     return {
         "figure1": force_figure(outcomes, ("1a", "1b"), out_dir, "figure1_contact_force",
                                 "Figure 1 - contact force, ballasted track: nonlinear (top) and linear (bottom) Hertz"),
@@ -153,6 +155,17 @@ def write_report(outcomes: dict[str, Any], figures: dict[str, list[Path]], out_d
         for model in MODELS:
             numbers = _key_numbers(outcome, model)
             lines.append(f"| {names[panel]} | {model} | " + " | ".join(_fmt(numbers.get(c)) for c in columns) + " |")
+    lines += ["", "The windows these numbers cover (the settling time excluded from every metric, see "
+              "`[analysis]` in the README):", "",
+              "| panel | settling (ms) | why | contact force metrics (s) | receiver metrics (s) |",
+              "|---|---|---|---|---|"]
+    for panel, outcome in outcomes.items():
+        analysis = outcome.analysis["nonlinear"]
+        force = analysis.forces.analysed.window
+        receiver = (f"{analysis.receiver.analysed.window.start_s:.4g} .. {analysis.receiver.analysed.window.end_s:.4g}"
+                    if analysis.receiver is not None else "-")
+        lines.append(f"| {names[panel]} | {_fmt(analysis.settling.time_s * 1e3)} | {analysis.settling.reason} | "
+                     f"{force.start_s:.4g} .. {force.end_s:.4g} | {receiver} |")
     lines += ["", "## Nonlinear against linear contact", "",
               "| panel | peak force nonlinear / linear | min force nonlinear (kN) | min force linear (kN) |",
               "|---|---|---|---|"]
@@ -171,7 +184,8 @@ def write_report(outcomes: dict[str, Any], figures: dict[str, list[Path]], out_d
                          f"{_fmt(ps['max_contact_force_N'] / 1e3 / pb, 3)} | {_fmt(ps.get('slab_energy_J'))} |")
     spectra = outcomes["2"].spectra
     centres = spectra["nonlinear"][0]
-    lines += ["", "## One-third-octave rail velocity levels at the receiver (Figure 2), dB re 1e-9 m/s", "",
+    lines += ["", "## One-third-octave rail velocity levels at the receiver (Figure 2, over its passage window), "
+                  "dB re 1e-9 m/s", "",
               "| band (Hz) | " + " | ".join(f"{nominal_centre(c):g}" for c in centres) + " |",
               "|---|" + "---|" * len(centres)]
     for model in MODELS:

@@ -66,12 +66,14 @@ def _mark_passage(ax, passage, first: bool) -> None:
 
 
 def receiver_velocity_figure(velocities: dict, path: Path | list[Path], passage=None,
-                             title: str | None = None) -> list[Path]:
+                             title: str | None = None, settling_s: float = 0.0) -> list[Path]:
     """Rail velocity at the receiver, one panel per contact model side by side (the paper's Fig. 2),
-    with the passage window shaded and each axle's passage marked when ``passage`` is given."""
+    with the passage window shaded and each axle's passage marked when ``passage`` is given, and
+    the settling time (excluded from the metrics) greyed."""
     fig, axes = plt.subplots(1, len(velocities), figsize=(5.0 * len(velocities), 3.6), sharey=True,
                              squeeze=False)
     for i, (ax, (model, v)) in enumerate(zip(axes[0], velocities.items())):
+        shade_settling(ax, settling_s, float(v.time[0]))
         _mark_passage(ax, passage, i == 0)
         ax.plot(v.time, v.velocity * 1e3, lw=0.6)
         ax.set_title(f"{LABELS.get(model, model)}, receiver at {v.receiver_position:g} m", fontsize=10)
@@ -79,7 +81,7 @@ def receiver_velocity_figure(velocities: dict, path: Path | list[Path], passage=
         ax.set_xlim(v.time[0], v.time[-1])
         ax.grid(alpha=0.3)
     axes[0, 0].set_ylabel("vertical rail velocity (mm/s)")
-    if passage is not None:
+    if passage is not None or settling_s > 0.0:
         axes[0, 0].legend(fontsize=7, loc="lower left")
     if title:
         fig.suptitle(title, fontsize=10)

@@ -114,6 +114,11 @@ def _analysis_files(analysis, model: str, folder: Path) -> list[Path]:
     return paths
 
 
+def _settling(outcome) -> float:
+    """The settling time of the run, s (the same for every contact model)."""
+    return next(iter(outcome.analysis.values())).settling.time_s if outcome.analysis else 0.0
+
+
 def _passage(outcome):
     """The passage window of the run (the same for every contact model), or None."""
     return next((a.passage for a in outcome.analysis.values() if a.passage is not None), None)
@@ -135,14 +140,16 @@ def write_run(outcome, out_dir: str | Path, *, overwrite: bool = False) -> Path:
         if len(models) == 1:
             write_model_folder(outcome, models[0], work)
             if outcome.receiver:
-                receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png", passage=_passage(outcome))
+                receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png", passage=_passage(outcome),
+                                         settling_s=_settling(outcome))
         else:
             for model in models:
                 write_model_folder(outcome, model, work / model)
             contact_force_figure(outcome.results, work / "contact_force.png",
-                                 settling_s=next(iter(outcome.analysis.values())).settling.time_s)
+                                 settling_s=_settling(outcome))
             if outcome.receiver:
-                receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png", passage=_passage(outcome))
+                receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png", passage=_passage(outcome),
+                                         settling_s=_settling(outcome))
                 receiver_spectrum_figure({m: a.receiver.spectra for m, a in outcome.analysis.items()},
                                          work / "receiver_spectrum.png")
             write_json(work / "summary.json", {"contact_models": models,
