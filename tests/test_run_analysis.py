@@ -213,3 +213,29 @@ def test_the_study_figure_names_quantities_and_units():
     assert parameter_label("vehicle.speed_kmh") == "vehicle speed (km/h)"
     assert parameter_label("profile.length") == "profile length (m)"
     assert parameter_label("track.pad_stiffness") == "track pad stiffness (N/m)"
+
+
+def test_the_passage_window_takes_its_own_distance_before_and_after():
+    from railexu.post.windows import passage_window
+
+    # axles at 0 and -2.5 m, 25 m/s, receiver at 30 m: (30 - 4 - 0)/25 .. (30 + 6 + 2.5)/25
+    window = passage_window([0.0, -2.5], 25.0, 30.0, 4.0, 6.0)
+    assert (window.start_s, window.end_s) == pytest.approx((26.0 / 25.0, 38.5 / 25.0), rel=1e-15)
+    assert window.axle_pass_times_s == pytest.approx((30.0 / 25.0, 32.5 / 25.0), rel=1e-15)
+    assert window.to_dict()["distance_before_m"] == 4.0 and window.to_dict()["distance_after_m"] == 6.0
+
+
+def test_the_slab_energy_covers_the_settled_run(default_data):
+    for key in ("ballast_stiffness", "ballast_damping"):
+        del default_data["track"][key]
+    default_data["track"]["support"] = "slab"
+    default_data["slab"] = {"damping": 6e5}
+    outcome = run_scenario(parse_scenario(_nonlinear(default_data, duration=0.05)))
+    result, metrics = outcome.results["nonlinear"], outcome.metrics("nonlinear")
+    start = metrics["metrics_window"]["start_s"]
+    assert start > 0.0
+    inside = result.time >= start - 0.5e-5
+    power = result.wheels[0].slab_power[inside]
+    expected = float(np.trapezoid(power, result.time[inside]))  # numpy's own rule, independently
+    assert metrics["slab_energy_J"] == pytest.approx(expected, rel=1e-12)
+    assert metrics["slab_mean_power_W"] == pytest.approx(expected / (0.05 - result.time[inside][0]), rel=1e-9)

@@ -261,8 +261,9 @@ def analyse_run(scenario, result, receiver_velocity=None, kernel=None) -> RunAna
 
 
 def force_metrics(result, analysis: RunAnalysis) -> dict[str, Any]:
-    """The run's force numbers over the settled run, under the keys of
-    :meth:`railexu.simulation.Result.metrics` (which cover the whole run), and their window."""
+    """The run's force numbers (and on the slab the energy sent to the ground) over the settled
+    run, under the keys of :meth:`railexu.simulation.Result.metrics` (which cover the whole run),
+    and their window."""
     window = analysis.forces.analysed
     inside = (result.time >= window.window.start_s) & (result.time <= window.window.end_s)
     forces = window.values
@@ -277,6 +278,12 @@ def force_metrics(result, analysis: RunAnalysis) -> dict[str, Any]:
         "metrics_window": {"start_s": window.window.start_s, "end_s": window.window.end_s,
                            "settling_time_s": analysis.settling.time_s, "samples": int(inside.sum())},
     }
+    power = result.wheels[0].slab_power
+    if power is not None:  # the energy the slab damper sends to the ground, trapezoidal rule
+        t, p = result.time[inside], power[inside]
+        energy = float(np.sum(0.5 * (p[1:] + p[:-1]) * np.diff(t)))
+        numbers["slab_energy_J"] = energy
+        numbers["slab_mean_power_W"] = energy / float(t[-1] - t[0])
     if len(result.wheels) > 1:
         worst = int(np.argmax(forces.max(axis=1)))
         numbers["max_contact_force_wheel"] = result.wheels[worst].label
