@@ -108,7 +108,10 @@ def test_a_run_shorter_than_the_rule_is_capped_and_warns(default_data):
     # the transient left at the cap: exp(-zeta*omega*t) = 100**(-t/t_rule)
     left = 100.0 ** (-cap / HARMONIC_SETTLING_S)
     assert f"{100 * left:.2g} % of the start-up transient is left" in metrics["settling_warning"]
-    assert metrics["analysis"]["settling"]["transient_left_at_cap"] == pytest.approx(left, rel=1e-5)
+    settling = metrics["analysis"]["settling"]
+    assert settling["transient_left_at_cap"] == pytest.approx(left, rel=1e-5)
+    assert settling["settling_time_s"] == pytest.approx(cap)
+    assert settling["rule_settling_time_s"] == pytest.approx(HARMONIC_SETTLING_S, rel=1e-5)
 
 
 def test_a_flat_run_starts_at_rest_so_nothing_is_excluded(default_data):

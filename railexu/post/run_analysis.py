@@ -77,7 +77,8 @@ class Settling:
 
     def to_dict(self) -> dict[str, Any]:
         """For summary.json."""
-        return {"settling_time_s": self.time_s, "how": self.how, "reason": self.reason, **self.rule,
+        rule = {k: v for k, v in self.rule.items() if k != "settling_time_s"}  # the rule's: rule_settling_time_s
+        return {"settling_time_s": self.time_s, "how": self.how, "reason": self.reason, **rule,
                 **({"warning": self.warning} if self.warning else {})}
 
 
