@@ -168,12 +168,13 @@ def linear_run_warning(result) -> str | None:
     """The run summary's warning for a linear run (None for a nonlinear run or a valid one).
 
     ``result`` is a :class:`railexu.simulation.Result`; uses its profiles' ``info["rms_m"]``, the
-    static deflection and the time in tension of its metrics.
+    static deflection and the time in tension of its metrics (over the settled run when a run's
+    analysis has put it in ``result.extra``, else over the whole run).
     """
     if result.contact_model != "linear":
         return None
     rms = max(float(p.info.get("rms_m", 0.0)) for p in result.profiles)
-    tension = float(result.metrics().get("time_in_tension_s", 0.0))
+    tension = float(result.extra.get("time_in_tension_s", result.metrics().get("time_in_tension_s", 0.0)))
     return warning_text(rms, result.statics.deflection, tension)
 
 

@@ -60,7 +60,6 @@ def run_scenario(scenario: Scenario) -> RunOutcome:
     results = simulate_all(scenario, track=track)
     outcome = RunOutcome(scenario=scenario, results=results, fit=fit)
     for model, result in results.items():
-        result.extra.update(_validity(result))
         result.extra.update(_force_warning(result))
     if "winkler" in results:
         from railexu.post.hertz_comparison import winkler_hertz_metrics
@@ -73,6 +72,8 @@ def run_scenario(scenario: Scenario) -> RunOutcome:
         for model, result in results.items():
             outcome.receiver[model] = receiver_response(result, scenario.receiver.position, outcome.kernel)
     _analyse(outcome)
+    for result in results.values():  # after the analysis: the time in tension of the settled run
+        result.extra.update(_validity(result))
     return outcome
 
 
