@@ -174,7 +174,8 @@ def linear_run_warning(result) -> str | None:
     if result.contact_model != "linear":
         return None
     rms = max(float(p.info.get("rms_m", 0.0)) for p in result.profiles)
-    tension = float(result.extra.get("time_in_tension_s", result.metrics().get("time_in_tension_s", 0.0)))
+    settled = getattr(result, "extra", {})
+    tension = float(settled.get("time_in_tension_s", result.metrics().get("time_in_tension_s", 0.0)))
     return warning_text(rms, result.statics.deflection, tension)
 
 
