@@ -9,7 +9,7 @@ passage_distance_after_m = 10.0     # m, and ends with the last axle this far pa
 
 ``"auto"`` is the rule of :mod:`railexu.post.run_analysis` (the slowest linearised wheel-track
 mode's decay, at least three wheel-passing periods; nothing when the run is at rest until the
-irregularity reaches a wheel; at most half the run, with a warning). The passage keys need a
+irregularity reaches a wheel; at most 3/4 of the run, with a warning). The passage keys need a
 ``[receiver]`` (they would be ignored without one, so they are refused).
 """
 from __future__ import annotations
