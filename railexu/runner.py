@@ -30,7 +30,10 @@ class RunOutcome:
     receiver : dict of str to railexu.post.convolution.ReceiverVelocity
         Per contact model, the rail velocity at the receiver (empty without a receiver).
     spectra : dict of str to (centres_Hz, level_dB)
-        Per contact model, the one-third-octave receiver velocity levels, dB re 1e-9 m/s.
+        Per contact model, the one-third-octave receiver velocity levels over the receiver's
+        window (the passage window clipped to the settled run), dB re 1e-9 m/s.
+    analysis : dict of str to railexu.post.run_analysis.RunAnalysis
+        Per contact model: the settling time, the windows and every measure over them.
     """
 
     scenario: Scenario
@@ -39,6 +42,7 @@ class RunOutcome:
     kernel: Any = None
     receiver: dict[str, Any] = field(default_factory=dict)
     spectra: dict[str, Any] = field(default_factory=dict)
+    analysis: dict[str, Any] = field(default_factory=dict)
 
     def metrics(self, model: str) -> dict[str, Any]:
         """The key numbers of one contact model: the run's, the receiver's, the validity warning."""
@@ -56,55 +60,67 @@ def run_scenario(scenario: Scenario) -> RunOutcome:
     results = simulate_all(scenario, track=track)
     outcome = RunOutcome(scenario=scenario, results=results, fit=fit)
     for model, result in results.items():
-        result.extra.update(_validity(result))
         result.extra.update(_force_warning(result))
     if "winkler" in results:
         from railexu.post.hertz_comparison import winkler_hertz_metrics
 
         results["winkler"].extra.update(winkler_hertz_metrics(results["winkler"], results.get("nonlinear")))
     if scenario.receiver is not None and scenario.discrete_track is not None:
-        _discrete_receiver(outcome)
+        for model, result in results.items():  # the track's own sensors: no convolution
+            outcome.receiver[model] = result.track_receiver
     elif scenario.receiver is not None:
-        from railexu.post.receiver import receiver_metrics, receiver_response, receiver_spectrum, track_kernel
+        from railexu.post.receiver import receiver_response, track_kernel
 
         outcome.kernel = track_kernel(scenario.continuous_track)
         for model, result in results.items():
-            velocity = receiver_response(result, scenario.receiver.position, outcome.kernel)
-            outcome.receiver[model] = velocity
-            outcome.spectra[model] = receiver_spectrum(velocity, outcome.kernel)
-            result.extra.update(receiver_metrics(velocity))
-            result.extra.update(_receiver_warning(result, scenario.receiver.position))
+            outcome.receiver[model] = receiver_response(result, scenario.receiver.position, outcome.kernel)
+    _analyse(outcome)
+    if scenario.receiver is not None and scenario.discrete_track is not None:
+        _discrete_receiver_metrics(outcome)
+    for result in results.values():  # after the analysis: the time in tension of the settled run
+        result.extra.update(_validity(result))
     return outcome
 
 
-def _discrete_receiver(outcome: RunOutcome) -> None:
-    """The receiver of a discrete track: the track's own sensors of each run (no convolution), their
-    one-third-octave velocity spectrum and key numbers."""
-    from railexu.bands import band_levels
-    from railexu.defaults import defaults
-    from railexu.post.receiver import receiver_metrics
+def _analyse(outcome: RunOutcome) -> None:
+    """Settling time, windows and measures of every model (:mod:`railexu.post.run_analysis`): the
+    headline numbers of ``Result.extra`` then cover the settled run (forces) and the receiver's
+    window, and say which."""
+    from railexu.post.run_analysis import analyse_run, analysis_summary, force_metrics, receiver_metrics
 
     for model, result in outcome.results.items():
-        receiver = result.track_receiver
-        outcome.receiver[model] = receiver
-        step = receiver.time[1] - receiver.time[0]
-        # as the convolution's spectrum: two periodogram lines per band at the bottom, and the
-        # continuous track's kernel band (0.8 of its top) or 0.8 of the Nyquist frequency at the top
-        low = 8.7 / (receiver.time[-1] - receiver.time[0])
-        high = 0.8 * min(defaults["post.kernel_max_frequency"], 0.5 / step)
-        outcome.spectra[model] = band_levels(receiver.velocity, step, low, high, defaults["post.velocity_reference"])
-        result.extra.update(receiver_metrics(receiver))
-        result.extra.update({
-            "receiver_sleeper_position_m": receiver.sleeper_position,
-            "rms_receiver_displacement_m": float(np.sqrt(np.mean(receiver.displacement**2))),
-            "max_abs_receiver_displacement_m": float(np.max(np.abs(receiver.displacement))),
-            "rms_receiver_acceleration_m_s2": float(np.sqrt(np.mean(receiver.acceleration**2))),
-            "max_abs_receiver_acceleration_m_s2": float(np.max(np.abs(receiver.acceleration))),
-            "rms_sleeper_velocity_m_s": float(np.sqrt(np.mean(receiver.sleeper_velocity**2))),
-            "max_abs_sleeper_velocity_m_s": float(np.max(np.abs(receiver.sleeper_velocity))),
-            "receiver_source": receiver.info["source"],
-        })
-        result.extra.update(_receiver_warning(result, outcome.scenario.receiver.position))
+        velocity = outcome.receiver.get(model)
+        analysis = analyse_run(outcome.scenario, result, velocity, outcome.kernel)
+        outcome.analysis[model] = analysis
+        result.extra.update(force_metrics(result, analysis))
+        if velocity is not None:
+            spectrum = analysis.receiver.spectra["velocity"]
+            outcome.spectra[model] = (spectrum.centre_Hz, spectrum.level_dB)
+            result.extra.update(receiver_metrics(analysis, velocity.receiver_position))
+            result.extra.update(_receiver_warning(result, velocity.receiver_position))
+        if analysis.settling.warning:
+            result.extra["settling_warning"] = analysis.settling.warning
+        coverage = [w for w in analysis.warnings if w != analysis.settling.warning]
+        if coverage:
+            result.extra["window_warning"] = "; ".join(coverage)
+        result.extra["analysis"] = analysis_summary(analysis)
+
+
+def _discrete_receiver_metrics(outcome: RunOutcome) -> None:
+    """A discrete track's receiver numbers beyond the velocity's, over the same window as those
+    (``receiver_window``): the rail's displacement and acceleration as its sensors recorded them,
+    and the nearest sleeper's velocity."""
+    for model, result in outcome.results.items():
+        receiver, window = outcome.receiver[model], outcome.analysis[model].receiver.analysed.window
+        inside = (receiver.time >= window.start_s - 1e-12) & (receiver.time <= window.end_s + 1e-12)
+        extra = {"receiver_sleeper_position_m": receiver.sleeper_position,
+                 "receiver_source": receiver.info["source"]}
+        for name, unit in (("displacement", "m"), ("acceleration", "m_s2"), ("sleeper_velocity", "m_s")):
+            values = getattr(receiver, name)[inside]
+            label = name if name.startswith("sleeper") else f"receiver_{name}"
+            extra[f"rms_{label}_{unit}"] = float(np.sqrt(np.mean(values**2)))
+            extra[f"max_abs_{label}_{unit}"] = float(np.max(np.abs(values)))
+        result.extra.update(extra)
 
 
 #: A peak contact force over this multiple of the static contact force is far outside the physics

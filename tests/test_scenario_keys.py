@@ -72,6 +72,10 @@ def _two_coaches(d):
     return d
 
 
+def _receiver(d):
+    return {**_continuous(d), "receiver": {"position": 5.0}}
+
+
 def _profile(**table):
     def build(d):
         d["profile"] = dict(table)
@@ -261,6 +265,9 @@ def cases(f: dict[str, str]) -> dict[str, tuple]:
         "Output.channels": _with(_two_dof, "output", "channels", ["contact_force"]),
         "Output.format": _with(_two_dof, "output", "format", "hdf5"),
         "Output.figures": _with(_two_dof, "output", "figures", False),
+        "Analysis.settling_time_s": _with(_two_dof, "analysis", "settling_time_s", 0.01),
+        "Analysis.passage_distance_before_m": _with(_receiver, "analysis", "passage_distance_before_m", 5.0),
+        "Analysis.passage_distance_after_m": _with(_receiver, "analysis", "passage_distance_after_m", 5.0),
     }
 
 
@@ -313,7 +320,7 @@ def test_every_accepted_key_changes_the_parsed_scenario(name, tmp_path, default_
 
 def test_scenario_sections_are_the_scenario_dataclass_fields():
     assert list(section_classes()) == ["vehicle", "track", "train", "slab", "contact", "profile", "solver",
-                                       "bogie", "receiver", "output"]
+                                       "bogie", "receiver", "output", "analysis"]
 
 
 def test_wheel_radius_in_contact_is_refused_and_pointed_to_vehicle(default_data):

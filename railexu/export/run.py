@@ -8,12 +8,15 @@ from typing import Any
 
 from railexu.export.figures import bodies_figure, contact_force_figure, wheel_forces_figure
 from railexu.export.folder import atomic_folder
+from railexu.export.force_spectra import force_spectrum_figure, write_force_psd, write_force_spectrum
 from railexu.export.histories import StoredRate, history_stem, stored_rate, stored_view, write_csv_histories
 from railexu.export.metadata import run_metadata, versions
-from railexu.export.receiver import (receiver_spectrum_figure, receiver_velocity_figure,
-                                     write_receiver_spectrum, write_receiver_velocity, write_track_receiver)
+from railexu.export.receiver import (receiver_motion_figure, receiver_spectrum_figure, receiver_velocity_figure,
+                                     write_receiver_motion, write_receiver_psd, write_receiver_spectrum,
+                                     write_receiver_velocity, write_track_receiver)
 from railexu.export.tables import write_bodies, write_summary_json
 from railexu.export.units import with_units
+from railexu.post.run_analysis import spectra_summary
 
 #: The HDF5 file of a run with ``[output] format = "hdf5"`` (at the top of its folder).
 HDF5_NAME = "histories.h5"
@@ -34,6 +37,7 @@ def summary(outcome, model: str) -> dict[str, Any]:
         "stored_histories": stored_histories_summary(outcome, model),
         "versions": versions(),
         "metadata": run_metadata(outcome.scenario),
+        **({"spectra": spectra_summary(outcome.analysis[model])} if model in outcome.analysis else {}),
     }
 
 
@@ -108,18 +112,17 @@ def write_model_folder(outcome, model: str, folder: Path, view=None) -> list[Pat
         if draw:
             paths += bodies_figure(view, folder / "bodies.png")
     paths.append(write_summary_json(folder / "summary.json", summary(outcome, model)))
+    analysis = outcome.analysis.get(model)
+    settling = analysis.settling.time_s if analysis is not None else None
     if draw:
-        paths += contact_force_figure({model: view}, folder / "contact_force.png")
+        paths += contact_force_figure({model: view}, folder / "contact_force.png", settling_s=settling)
         if len(result.wheels) > 1:
             paths += wheel_forces_figure(view, folder / "contact_force_wheels.png")
-    if model in outcome.receiver:
-        if csv and outcome.scenario.discrete_track is not None:
-            paths.append(write_track_receiver(outcome.receiver[model], folder / "receiver_velocity.csv"))
-        elif csv:
-            paths.append(write_receiver_velocity(outcome.receiver[model], folder / "receiver_velocity.csv"))
-        paths.append(write_receiver_spectrum(outcome.spectra[model], folder / "receiver_spectrum.csv"))
-        if draw:
-            paths += receiver_spectrum_figure({model: outcome.spectra[model]}, folder / "receiver_spectrum.png")
+    if analysis is not None:
+        paths += _analysis_files(analysis, model, folder, draw)
+    if model in outcome.receiver and csv:
+        write = write_track_receiver if outcome.scenario.discrete_track is not None else write_receiver_velocity
+        paths.append(write(outcome.receiver[model], folder / "receiver_velocity.csv"))
     return paths
 
 
@@ -146,6 +149,41 @@ def write_hdf5(outcome, views: dict[str, Any], path: Path) -> Path:
     return write_histories_hdf5(path, outcome.scenario, views, outcome.receiver, attributes)
 
 
+def _analysis_files(analysis, model: str, folder: Path, draw: bool = True) -> list[Path]:
+    """The spectra (contact force per wheel; with a receiver, its velocity and acceleration) as
+    CSV and (with ``draw``) figures, and the receiver's motion with its running RMS values."""
+    from railexu.defaults import defaults
+
+    top = defaults["analysis.spectrum_max_frequency"]
+    paths = [write_force_spectrum(analysis.forces, folder / "contact_force_spectrum.csv"),
+             write_force_psd(analysis.forces, folder / "contact_force_psd.csv", top)]
+    if draw:
+        paths += force_spectrum_figure(analysis.forces, model, folder / "contact_force_spectrum.png")
+    receiver = analysis.receiver
+    if receiver is not None:
+        velocity, acceleration = receiver.spectra["velocity"], receiver.spectra["acceleration"]
+        paths.append(write_receiver_spectrum((velocity.centre_Hz, velocity.level_dB),
+                                             folder / "receiver_spectrum.csv", acceleration.level_dB))
+        paths.append(write_receiver_psd(receiver, folder / "receiver_psd.csv", top))
+        paths.append(write_receiver_motion(receiver, folder / "receiver_motion.csv"))
+        if not draw:
+            return paths
+        paths += receiver_spectrum_figure({model: receiver.spectra}, folder / "receiver_spectrum.png")
+        paths += receiver_motion_figure(receiver, analysis.passage, analysis.settling.time_s, model,
+                                        folder / "receiver_motion.png")
+    return paths
+
+
+def _settling(outcome) -> float:
+    """The settling time of the run, s (the same for every contact model)."""
+    return next(iter(outcome.analysis.values())).settling.time_s if outcome.analysis else 0.0
+
+
+def _passage(outcome):
+    """The passage window of the run (the same for every contact model), or None."""
+    return next((a.passage for a in outcome.analysis.values() if a.passage is not None), None)
+
+
 def write_run(outcome, out_dir: str | Path, *, overwrite: bool = False) -> Path:
     """Write a :class:`railexu.runner.RunOutcome` atomically into ``out_dir``.
 
@@ -166,15 +204,18 @@ def write_run(outcome, out_dir: str | Path, *, overwrite: bool = False) -> Path:
         if len(models) == 1:
             write_model_folder(outcome, models[0], work, views[models[0]])
             if outcome.receiver and draw:
-                receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png")
+                receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png", passage=_passage(outcome),
+                                         settling_s=_settling(outcome))
         else:
             for model in models:
                 write_model_folder(outcome, model, work / model, views[model])
             if draw:
-                contact_force_figure(views, work / "contact_force.png")
+                contact_force_figure(views, work / "contact_force.png", settling_s=_settling(outcome))
             if outcome.receiver and draw:
-                receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png")
-                receiver_spectrum_figure(outcome.spectra, work / "receiver_spectrum.png")
+                receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png", passage=_passage(outcome),
+                                         settling_s=_settling(outcome))
+                receiver_spectrum_figure({m: a.receiver.spectra for m, a in outcome.analysis.items()},
+                                         work / "receiver_spectrum.png")
             write_summary_json(work / "summary.json", {"contact_models": models,
                                                        **{m: outcome.metrics(m) for m in models},
                                                        "versions": versions(),

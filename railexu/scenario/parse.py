@@ -17,6 +17,7 @@ import numpy as np
 
 from railexu.defaults import defaults
 from railexu.errors import ScenarioError
+from railexu.scenario.analysis import parse_analysis
 from railexu.scenario.output import parse_output
 from railexu.scenario.train import parse_train, train_of
 from railexu.scenario.reader import _Table, read_toml
@@ -83,10 +84,11 @@ def parse_scenario(data: dict[str, Any], base: Path | str = ".") -> Scenario:
     profile = _profile(data.get("profile", {}), base, "profile", wheel_radius)
     bogie = _bogie(data.get("bogie", {}), base, wheel_radius)
     receiver = _receiver(data.get("receiver"), supported)
+    analysis = parse_analysis(data.get("analysis", {}), solver.duration, receiver is not None)
     scenario = Scenario(vehicle=vehicle, train=train, track=track, continuous_track=continuous,
                         discrete_track=discrete, support=support, slab=slab, contact=contact, profile=profile,
                         solver=solver, bogie=bogie, receiver=receiver,
-                        output=parse_output(data.get("output"), solver.step, support))
+                        output=parse_output(data.get("output"), solver.step, support), analysis=analysis)
     if discrete is not None:
         from railexu.vehicle import axle_positions
 

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, ClassVar
 
+from railexu.scenario.analysis import Analysis
 from railexu.scenario.train import TrainSection
 
 from railexu.scenario.components import (COMPONENTS, CorrugationComponent, FlatComponent,  # noqa: F401
@@ -271,6 +272,7 @@ class Scenario:
     bogie: WheelRow = field(default_factory=WheelRow)
     receiver: Receiver | None = None
     output: Output = field(default_factory=Output)
+    analysis: Analysis = field(default_factory=Analysis)
     source: Path | None = field(default=None, metadata={"section": None})
     overrides: dict[str, Any] = field(default_factory=dict, metadata={"section": None})
 
