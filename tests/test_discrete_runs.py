@@ -306,3 +306,20 @@ def test_a_train_of_real_vehicles_runs_on_the_discrete_track_from_its_static_sta
         assert wheel.contact_force[0] == pytest.approx(wheel.static_force, rel=1e-6)
         assert np.max(np.abs(wheel.contact_force / wheel.static_force - 1.0)) < 0.03
     assert "vehicle 1 carbody bounce" in result.bodies
+
+
+def test_a_rough_run_on_the_discrete_track_settles_by_the_modal_rule_of_its_smeared_support(default_data):
+    # Roughness is under the wheel from t = 0, so the start-up transient rule applies; the discrete
+    # track has no 2-DOF matrices of its own, so the rule takes the wheel on the 2-DOF fit of the
+    # continuous equivalent with the discrete model's viscous dampers (a 40-60 Hz wheel-track mode,
+    # tens of ms: far from both 0 and the whole run).
+    from railexu.runner import run_scenario
+
+    data = perfect_wheel(on_discrete(default_data), duration=0.02, step=1e-5)
+    data["profile"] = {"kind": "harmonic", "amplitude": 10e-6, "wavelength": 0.1}
+    data.pop("receiver", None)
+    data.pop("bogie", None)
+    outcome = run_scenario(parse_scenario(data))
+    settling = outcome.analysis["nonlinear"].settling
+    assert settling.rule["natural_frequency_Hz"].min() == pytest.approx(47, rel=0.2)
+    assert 0.01 < settling.rule["rule_settling_time_s"] < 0.5

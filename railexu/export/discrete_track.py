@@ -33,9 +33,7 @@ def discrete_receptances(track: DiscreteTrack, frequency: np.ndarray) -> dict[st
     built = built_track_receptance(track, frequency)
     # the continuous track of the same rail and supports with the same damping model (the viscous
     # pad and ballast dampers of the time-domain model): only the discreteness of the support differs
-    continuous = track.continuous_equivalent()
-    continuous.pad_loss_factor = continuous.ballast_loss_factor = None
-    continuous.pad_damping, continuous.ballast_damping = track.pad_viscous_damping, track.ballast_viscous_damping
+    continuous = track.continuous_equivalent(viscous=True)
     return {
         "over_sleeper": built.over_sleeper,
         "midspan": built.midspan,

@@ -107,7 +107,7 @@ def at_rest_until_irregularity(scenario, result) -> bool:
     return peak == 0.0 or float(np.max(np.abs(eps[:, 0]))) <= defaults["analysis.settling_tolerance"] * peak
 
 
-def _train_modes(scenario, result) -> tuple[np.ndarray, np.ndarray]:
+def _train_modes(scenario, result, track) -> tuple[np.ndarray, np.ndarray]:
     """Modes of each wheel of a ``[train]`` as the paper's wheel on its 2-DOF track (rule 2)."""
     from railexu.hertz import linear_stiffness, static_deflection
     from railexu.scenario import train_of
@@ -123,12 +123,23 @@ def _train_modes(scenario, result) -> tuple[np.ndarray, np.ndarray]:
         k_h = linear_stiffness(scenario.contact.hertz_constant,
                                static_deflection(wheel.static_force, scenario.contact.hertz_constant))
         slab = getattr(scenario, "slab", None)
-        f, z = mode_decay(*wheel_track_matrices(stand_in, result.track, k_h, scenario.support,
+        f, z = mode_decay(*wheel_track_matrices(stand_in, track, k_h, scenario.support,
                                                 slab.damping if slab is not None and scenario.support == "slab"
                                                 else None))
         frequencies.append(f)
         ratios.append(z)
     return np.concatenate(frequencies), np.concatenate(ratios)
+
+
+def _rule_track(scenario, result):
+    """The 2-DOF track of the settling rule: the run's own, or on a discrete track the 2-DOF fit of
+    its continuous equivalent with the same viscous dampers (the wheel-track modes of the smeared
+    support: the discrete track's lowest modes are those of its support, not of its sleeper spacing)."""
+    if scenario.discrete_track is None:
+        return result.track
+    from railexu.track import fit_two_dof
+
+    return fit_two_dof(scenario.discrete_track.continuous_equivalent(viscous=True)).track
 
 
 def _passing_period_s(scenario) -> float | None:
@@ -157,10 +168,10 @@ def resolve_settling(scenario, result) -> Settling:
         return Settling(0.0, "at rest", "the run is at rest until a flat reaches a wheel: no start-up transient",
                         {"irregularity_kinds": sorted(irregularity_kinds(scenario))})
     if scenario.train is None:
-        time, rule = default_settling_time(scenario, result.track)
+        time, rule = default_settling_time(scenario, _rule_track(scenario, result))
         frequency, zeta = rule["natural_frequency_Hz"], rule["damping_ratio"]
     else:
-        frequency, zeta = _train_modes(scenario, result)
+        frequency, zeta = _train_modes(scenario, result, _rule_track(scenario, result))
         period = _passing_period_s(scenario)
         time = settling_time(frequency, zeta, excitation_period_s=period)
         rule = {"rule": "slowest linearised wheel-track mode of any wheel (the paper's wheel with its "

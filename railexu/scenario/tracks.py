@@ -207,6 +207,12 @@ class DiscreteTrack(SupportedRail):
         """The rail's own coordinate (0 at its start) of a scenario position, m."""
         return float(position) - (self.rail_start or 0.0)
 
-    def continuous_equivalent(self) -> ContinuousTrack:
-        """The continuous track of the same rail and supports (the support smeared over d)."""
-        return ContinuousTrack(**self.supported_rail_values(), beam=self.rail_beam)
+    def continuous_equivalent(self, *, viscous: bool = False) -> ContinuousTrack:
+        """The continuous track of the same rail and supports (the support smeared over d);
+        ``viscous``: with the time-domain model's viscous pad and ballast dampers in place of the
+        loss factors (the same damping model, so that only the discreteness of the support differs)."""
+        continuous = ContinuousTrack(**self.supported_rail_values(), beam=self.rail_beam)
+        if viscous:
+            continuous.pad_loss_factor = continuous.ballast_loss_factor = None
+            continuous.pad_damping, continuous.ballast_damping = self.pad_viscous_damping, self.ballast_viscous_damping
+        return continuous
