@@ -113,7 +113,8 @@ def test_metrics_come_from_the_full_rate_whatever_the_stored_rate(nonlinear_data
         write_run(outcome, tmp_path / str(rate))
         summaries[rate] = json.loads((tmp_path / str(rate) / "summary.json").read_text())
         _, table = read_csv(tmp_path / str(rate) / "time_history.csv")
-        summaries[rate]["stored_max_N"] = table[:, 1].max()
+        settled = table[:, 0] >= summaries[rate]["metrics_window"]["start_s"] - 1e-9  # what the metrics cover
+        summaries[rate]["stored_max_N"] = table[settled, 1].max()
     for key in ("max_contact_force_N", "min_contact_force_N", "rms_dynamic_force_N"):
         assert summaries["solver"][key] == summaries[2000.0][key]
     # at 2 kHz the 555 Hz harmonic is kept but the peak's sharp start is filtered away: the stored
