@@ -25,7 +25,7 @@ HDF5_NAME = "histories.h5"
 def summary(outcome, model: str) -> dict[str, Any]:
     """summary.json content of one contact model: metrics, track, profile, scenario, versions."""
     result = outcome.results[model]
-    return {
+    return with_units({
         "contact_model": model,
         **outcome.metrics(model),
         "contact_patch": contact_patch_summary(outcome.scenario, result.statics.contact_force),
@@ -38,7 +38,7 @@ def summary(outcome, model: str) -> dict[str, Any]:
         "versions": versions(),
         "metadata": run_metadata(outcome.scenario),
         **({"spectra": spectra_summary(outcome.analysis[model])} if model in outcome.analysis else {}),
-    }
+    })
 
 
 def track_summary(scenario, result) -> dict[str, Any]:
@@ -217,7 +217,7 @@ def write_run(outcome, out_dir: str | Path, *, overwrite: bool = False) -> Path:
                 receiver_spectrum_figure({m: a.receiver.spectra for m, a in outcome.analysis.items()},
                                          work / "receiver_spectrum.png")
             write_summary_json(work / "summary.json", {"contact_models": models,
-                                                       **{m: outcome.metrics(m) for m in models},
+                                                       **{m: with_units(outcome.metrics(m)) for m in models},
                                                        "versions": versions(),
                                                        "metadata": run_metadata(outcome.scenario)})
         if outcome.fit is not None:

@@ -42,6 +42,9 @@ FIELD_UNITS: dict[str, str] = {
     "max_db_error": "dB", "max_error_frequency": "Hz", "rms_phase_error_deg": "deg",
     # [output] and the stored histories
     "decimation_factor": "1",
+    # the analysis (railexu.post.run_analysis): counts and ratios
+    "samples": "1", "segments": "1", "wheels": "1", "damping_ratio": "1", "tolerance": "1",
+    "transient_left_at_cap": "1",
 }
 
 #: Key endings that name a unit (the metrics' convention), longest first where one ends another.
@@ -67,14 +70,16 @@ def _numeric(value: Any) -> bool:
 
 def with_units(value: Any) -> Any:
     """``value`` (nested dicts and lists) with a ``units`` entry added to every table that has
-    numbers under keys without a unit: the unit of each from :data:`FIELD_UNITS`."""
+    numbers under keys without a unit: the unit of each from :data:`FIELD_UNITS`, else the table's
+    own ``unit`` string (a spectrum's ``psd`` beside ``"unit": "N^2/Hz"``)."""
     if isinstance(value, list):
         return [with_units(v) for v in value]
     if not isinstance(value, dict):
         return value
     out = {k: with_units(v) for k, v in value.items()}
-    units = {k: FIELD_UNITS[k] for k, v in value.items()
-             if _numeric(v) and not has_unit_suffix(str(k)) and k in FIELD_UNITS}
+    beside = value.get("unit") if isinstance(value.get("unit"), str) else None  # a table's one unit
+    units = {k: FIELD_UNITS.get(k, beside) for k, v in value.items()
+             if _numeric(v) and not has_unit_suffix(str(k)) and (k in FIELD_UNITS or beside is not None)}
     if units and "units" not in out:
         out["units"] = units
     return out
