@@ -29,7 +29,6 @@ defaults: dict[str, object] = {
     "track.model": "two_dof",
     "track.support": "ballast",
     "track.beam": "euler",
-    "track.rail_beam": "euler",  # the discrete track's rail
     "track.discrete_support": "ballast",  # the discrete track's support under the sleepers
     # beam elements per sleeper span of the discrete track (even): 4 (0.15 m at d = 0.6 m) puts the
     # built model's receptance within 0.02 dB of the periodic solution to 3 kHz (6: 0.004 dB, 2: 0.31 dB)

@@ -93,7 +93,7 @@ def test_length_is_rounded_up_to_whole_sleeper_spans(default_data):
     ({"sleepers": 100, "length": 60.0}, r"^\[track\] sleepers/length = \[100, 60.0\]: give either"),
     ({"elements_per_span": 3}, r"^\[track\] elements_per_span = 3: an even integer >= 2"),
     ({"rail_start": 0.0}, r"^\[track\] rail_start = 0.0: a number <= -10 m"),
-    ({"rail_beam": "timoshenko"}, r'^\[track\] rail_beam = "timoshenko": one of "euler"'),
+    ({"beam": "timoshenko"}, r'^\[track\] beam = "timoshenko": one of "euler"'),
     ({"sleeper_spacing": -0.6}, r"^\[track\] sleeper_spacing = -0.6: a number > 0"),
     ({"pad_damping": 1e4}, r"^\[track\] pad_loss_factor/pad_damping = .*give either"),
 ])

@@ -264,7 +264,7 @@ def cases(f: dict[str, str]) -> dict[str, tuple]:
 #: support, which the Timoshenko rail and the modal slab extend), or that are refused with it (the
 #: Timoshenko rail's own keys): each is checked to parse at that value and to refuse another, naming it.
 SINGLE_VALUE_KEYS = {
-    "DiscreteTrack.rail_beam": ("euler", "timoshenko"),
+    "DiscreteTrack.beam": ("euler", "timoshenko"),
     "DiscreteTrack.support": ("ballast", "slab"),
     "DiscreteTrack.rail_shear_stiffness": (None, 2.49e8),
     "DiscreteTrack.rail_rotary_inertia": (None, 0.24),

@@ -21,7 +21,7 @@ against 0.4 shifts the second one by 20 Hz. The 241 supports matter too: with a 
 waves of the pass bands reach the ends of the supported stretch, and the infinitely periodic track
 (800 supports) is up to 3.1 dB off the 241-support one at 2.86 kHz (0.47 dB below 2.7 kHz).
 
-Railexu's side: :func:`railexu.track.discrete.periodic_receptance` with ``rail_beam = "timoshenko"``,
+Railexu's side: :func:`railexu.track.discrete.periodic_receptance` with ``beam = "timoshenko"``,
 ``hysteretic=True`` (Rolland's damping model) and 120 supports each side of the force (the peer's
 241). It is the independent reference the Exudyn model is tested against
 (``tests/test_timoshenko_rail.py``: the Exudyn Timoshenko model within 0.2 dB of it to 3 kHz), so
@@ -52,7 +52,7 @@ def rolland_track(beam: str = "timoshenko", *, earlier: bool = False) -> Discret
         e, g, inertia, area, kappa, rho, loss = 210e9, 80.769e9, 3.037e-5, 76.70e-4, 0.393, 7860.0, 0.02
     else:
         e, g, inertia, area, kappa, rho, loss = 210e9, 81e9, 3038.3e-8, 76.70e-4, 0.4, 7850.0, 0.0
-    return DiscreteTrack(rail_beam=beam, rail_bending_stiffness=e * inertia, rail_mass_per_length=60.2,
+    return DiscreteTrack(beam=beam, rail_bending_stiffness=e * inertia, rail_mass_per_length=60.2,
                          rail_loss_factor=loss, rail_shear_stiffness=kappa * g * area,
                          rail_rotary_inertia=rho * inertia, pad_stiffness=300e6, pad_loss_factor=0.25,
                          sleeper_mass=162.0, sleeper_spacing=0.6, ballast_stiffness=50e6,

@@ -35,8 +35,8 @@ _GAUSS_W = 0.5 * _GAUSS_W
 
 
 def is_timoshenko(track) -> bool:
-    """True when the rail is a Timoshenko beam (``rail_beam`` or ``beam`` is ``"timoshenko"``); checks the name."""
-    beam = getattr(track, "rail_beam", None) or getattr(track, "beam", "euler")
+    """True when the rail is a Timoshenko beam (``track.beam`` is ``"timoshenko"``); checks the name."""
+    beam = getattr(track, "beam", "euler")
     if beam not in ("euler", "timoshenko"):
         raise ValueError(f"beam must be 'euler' or 'timoshenko', not {beam!r}")
     if beam == "timoshenko" and (track.rail_shear_stiffness is None or track.rail_rotary_inertia is None):

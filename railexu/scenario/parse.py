@@ -160,9 +160,8 @@ def _track(table: Any) -> tuple[TwoDofTrack | None, ContinuousTrack | DiscreteTr
                              if support == "ballast" else 0.0),
         )
         return track, None, support
-    beam = t.choice("beam", ["euler", "timoshenko"], default_of(ContinuousTrack, "beam"))
     continuous = ContinuousTrack(
-        beam=beam, **_supported_rail(t, beam, "beam"),
+        **_supported_rail(t, ["euler", "timoshenko"]),
         loss_transition_frequency=t.number("loss_transition_frequency",
                                            default_of(ContinuousTrack, "loss_transition_frequency"),
                                            low=0.0, low_open=False, unit="Hz"),
@@ -170,18 +169,18 @@ def _track(table: Any) -> tuple[TwoDofTrack | None, ContinuousTrack | DiscreteTr
     return None, continuous, support
 
 
-def _supported_rail(t: _Table, beam: str, beam_key: str) -> dict[str, Any]:
-    """The keys of :class:`~railexu.scenario.tracks.SupportedRail` (rail, pad, sleeper, ballast), checked."""
+def _supported_rail(t: _Table, beams: list[str]) -> dict[str, Any]:
+    """The keys of :class:`~railexu.scenario.tracks.SupportedRail` (``beam`` among ``beams``, rail,
+    pad, sleeper, ballast), checked."""
+    beam = t.choice("beam", beams, default_of(SupportedRail, "beam"))
     if beam == "euler":
-        timoshenko = beam_key == "beam" or "timoshenko" in DISCRETE_RAIL_BEAMS
         for key in ("rail_shear_stiffness", "rail_rotary_inertia"):
             if t.has(key):
                 raise ScenarioError(t.path(key), t.table[key],
-                                    f'only with {beam_key} = "timoshenko" (an Euler-Bernoulli rail has no shear '
-                                    f'or rotary inertia)' if timoshenko else
-                                    f'not on the discrete track: its rail is an Euler-Bernoulli beam ({beam_key} = '
-                                    f'"euler"), which has no shear or rotary inertia')
+                                    'only with beam = "timoshenko" (an Euler-Bernoulli rail has no shear '
+                                    'or rotary inertia)')
     values = dict(
+        beam=beam,
         rail_bending_stiffness=t.number("rail_bending_stiffness", low=0.0, unit="N m^2"),
         rail_mass_per_length=t.number("rail_mass_per_length", low=0.0, unit="kg/m"),
         rail_loss_factor=t.number("rail_loss_factor", default_of(SupportedRail, "rail_loss_factor"),
@@ -201,16 +200,15 @@ def _supported_rail(t: _Table, beam: str, beam_key: str) -> dict[str, Any]:
     return values
 
 
-#: The values the discrete track's ``rail_beam`` and ``support`` accept (extended as models land).
+#: The values the discrete track's ``beam`` and ``support`` accept (extended as models land).
 DISCRETE_RAIL_BEAMS = ["euler"]
 DISCRETE_SUPPORTS = ["ballast"]
 
 
 def _discrete_track(t: _Table, table: dict) -> DiscreteTrack:
     """``[track] model = "discrete"``; the length and the rail's place are settled by :func:`_size_discrete`."""
-    beam = t.choice("rail_beam", DISCRETE_RAIL_BEAMS, default_of(DiscreteTrack, "rail_beam"))
     support = t.choice("support", DISCRETE_SUPPORTS, default_of(DiscreteTrack, "support"))
-    values = _supported_rail(t, beam, "rail_beam")
+    values = _supported_rail(t, DISCRETE_RAIL_BEAMS)
     sleepers = None
     if t.has("sleepers") and t.has("length"):
         raise ScenarioError(t.path("sleepers/length"), [table["sleepers"], table["length"]],
@@ -225,7 +223,7 @@ def _discrete_track(t: _Table, table: dict) -> DiscreteTrack:
         raise ScenarioError(t.path("elements_per_span"), elements,
                             "an even integer >= 2 (the sleepers and the midspans sit on beam nodes)")
     return DiscreteTrack(
-        rail_beam=beam, support=support, **values, sleepers=sleepers,
+        support=support, **values, sleepers=sleepers,
         rail_start=t.number("rail_start", None, unit="m"),
         end_clearance=t.number("end_clearance", default_of(DiscreteTrack, "end_clearance"), low=0.0,
                                low_open=False, unit="m"),

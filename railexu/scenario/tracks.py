@@ -19,13 +19,17 @@ from railexu.scenario.keys import from_defaults
 @dataclass(kw_only=True)
 class SupportedRail:
     """A rail on two-layer supports (pad, sleeper mass, ballast), per rail: the keys every track
-    model with a real rail shares.
+    model with a real rail shares (a scenario that switches ``model`` keeps them, ``beam`` included).
 
     Stiffnesses and dampers are per rail seat (one sleeper); a continuous support is that divided
     by ``sleeper_spacing``. Exactly one of ``*_loss_factor`` and ``*_damping`` is given per layer.
 
     Attributes
     ----------
+    beam : str
+        The rail's beam theory, the same key for every track model: ``"euler"`` (Euler-Bernoulli)
+        or ``"timoshenko"`` (shear and rotary inertia: ``rail_shear_stiffness``,
+        ``rail_rotary_inertia``).
     rail_bending_stiffness : float
         E*I of the rail, N m^2.
     rail_mass_per_length : float
@@ -54,6 +58,7 @@ class SupportedRail:
         Ballast viscous damping per rail seat, N s/m.
     """
 
+    beam: str = from_defaults("track.beam")
     rail_bending_stiffness: float
     rail_mass_per_length: float
     rail_loss_factor: float = 0.0
@@ -86,8 +91,6 @@ class ContinuousTrack(SupportedRail):
 
     Attributes
     ----------
-    beam : str
-        ``"euler"`` (Euler-Bernoulli) or ``"timoshenko"`` (shear and rotary inertia).
     loss_transition_frequency : float
         f_t, Hz: every loss factor acts as eta*tanh(f/f_t), a real stiffness at 0 Hz; 0 gives the
         textbook eta*sign(f) (see :mod:`railexu.track.receptance`).
@@ -97,7 +100,6 @@ class ContinuousTrack(SupportedRail):
     ALTERNATIVE_KEYS: ClassVar[dict[str, str]] = {"model": "Scenario.continuous_track",
                                                   "support": "Scenario.support"}
 
-    beam: str = from_defaults("track.beam")
     loss_transition_frequency: float = from_defaults("track.loss_transition_frequency")
 
 
@@ -116,8 +118,6 @@ class DiscreteTrack(SupportedRail):
 
     Attributes
     ----------
-    rail_beam : str
-        The rail's beam theory: ``"euler"`` (Euler-Bernoulli beam elements).
     support : str
         What carries the sleepers: ``"ballast"`` (a spring-damper to the fixed ground per sleeper).
     sleepers : int or None
@@ -143,7 +143,6 @@ class DiscreteTrack(SupportedRail):
     #: ``[track]`` keys that are not fields: ``model`` picks the class, ``length`` gives ``sleepers``.
     ALTERNATIVE_KEYS: ClassVar[dict[str, str]] = {"model": "Scenario.discrete_track", "length": "sleepers"}
 
-    rail_beam: str = from_defaults("track.rail_beam")
     support: str = from_defaults("track.discrete_support")
     sleepers: int | None = None
     rail_start: float | None = None
@@ -160,11 +159,6 @@ class DiscreteTrack(SupportedRail):
             return self.contact_coupling
         fine = step <= float(defaults["track.predicted_max_step"]) * (1.0 + 1e-9)
         return "predicted" if fine and scheme == "generalized_alpha" else "implicit"
-
-    @property
-    def beam(self) -> str:
-        """The rail's beam theory (``rail_beam``), under the continuous track's name."""
-        return self.rail_beam
 
     @property
     def length(self) -> float:
@@ -209,4 +203,4 @@ class DiscreteTrack(SupportedRail):
 
     def continuous_equivalent(self) -> ContinuousTrack:
         """The continuous track of the same rail and supports (the support smeared over d)."""
-        return ContinuousTrack(**self.supported_rail_values(), beam=self.rail_beam)
+        return ContinuousTrack(**self.supported_rail_values())
