@@ -30,10 +30,13 @@ defaults: dict[str, object] = {
     "track.support": "ballast",
     "track.beam": "euler",
     "track.discrete_support": "ballast",  # the discrete track's support under the sleepers
-    # beam elements per sleeper span of the discrete track (even): 4 (0.15 m at d = 0.6 m) puts the
+    # Euler beam elements per sleeper span of the discrete track (even): 4 (0.15 m at d = 0.6 m) puts the
     # built model's receptance within 0.02 dB of the periodic solution to 3 kHz (6: 0.004 dB, 2: 0.31 dB)
     # with a third fewer coordinates than 6
     "track.elements_per_span": 4,
+    # the same for a Timoshenko rail (beam = "timoshenko"): its element converges like h^2 in frequency;
+    # 12 puts the built model within 0.2 dB of the periodic solution to 3 kHz (6: 0.76 dB)
+    "track.timoshenko_elements_per_span": 12,
     "track.loss_reference_frequency": 500.0,  # Hz, discrete track: a loss factor eta becomes c = eta k / (2 pi f_r)
     "track.contact_coupling": "auto",  # discrete track: "auto", "implicit" or "predicted" contacts
     # largest step at which "auto" predicts the contact forces (the flat impact of the global model:

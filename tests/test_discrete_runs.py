@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import csv
+import dataclasses
 import json
 import re
 import subprocess
@@ -49,10 +50,11 @@ def railexu(*args: str, cwd: Path) -> subprocess.CompletedProcess:
 
 
 def scenario_text(**changes: str) -> str:
-    """models/track_discrete.toml with ``key = value`` lines replaced (first occurrence of each key)."""
+    """models/track_discrete.toml with ``key = value`` lines replaced (first occurrence of each key,
+    a commented-out one made active)."""
     text = DISCRETE.read_text()
     for key, value in changes.items():
-        text, n = re.subn(rf"^{key} = .*$", f"{key} = {value}", text, count=1, flags=re.M)
+        text, n = re.subn(rf"^(# )?{key} = .*$", f"{key} = {value}", text, count=1, flags=re.M)
         assert n == 1, key
     return text
 
@@ -93,7 +95,10 @@ def test_length_is_rounded_up_to_whole_sleeper_spans(default_data):
     ({"sleepers": 100, "length": 60.0}, r"^\[track\] sleepers/length = \[100, 60.0\]: give either"),
     ({"elements_per_span": 3}, r"^\[track\] elements_per_span = 3: an even integer >= 2"),
     ({"rail_start": 0.0}, r"^\[track\] rail_start = 0.0: a number <= -10 m"),
-    ({"beam": "timoshenko"}, r'^\[track\] beam = "timoshenko": one of "euler"'),
+    ({"beam": "bernoulli"}, r'^\[track\] beam = "bernoulli": one of "euler", "timoshenko"'),
+    ({"beam": "timoshenko", "rail_rotary_inertia": 0.24}, r"^\[track\] rail_shear_stiffness"),
+    ({"rail_shear_stiffness": 2.49e8}, r'^\[track\] rail_shear_stiffness = 249000000.0: only with beam = '
+                                       r'"timoshenko"'),
     ({"sleeper_spacing": -0.6}, r"^\[track\] sleeper_spacing = -0.6: a number > 0"),
     ({"pad_damping": 1e4}, r"^\[track\] pad_loss_factor/pad_damping = .*give either"),
 ])
@@ -107,6 +112,32 @@ def test_a_receiver_outside_the_given_rail_is_refused(default_data):
     data["receiver"] = {"position": 100.0}
     with pytest.raises(ScenarioError, match=r"^\[track\] sleepers = 60: .*the receiver is at 100 m"):
         parse_scenario(data)
+
+
+#: A Timoshenko UIC60 rail (recalled: kappa G A = 0.4 * 81 GPa * 76.9 cm^2, rho I = 7850 kg/m^3 * 3055 cm^4)
+TIMOSHENKO = {"beam": "timoshenko", "rail_shear_stiffness": 2.49e8, "rail_rotary_inertia": 0.24}
+
+
+def test_a_timoshenko_rail_gets_12_elements_per_span_an_euler_rail_4_unless_given(default_data):
+    assert parse_scenario(on_discrete(default_data)).discrete_track.elements_per_span == 4
+    track = parse_scenario(on_discrete(default_data, **TIMOSHENKO)).discrete_track
+    assert (track.beam, track.elements_per_span) == ("timoshenko", 12)
+    assert (track.rail_shear_stiffness, track.rail_rotary_inertia) == (2.49e8, 0.24)
+    given = parse_scenario(on_discrete(default_data, **TIMOSHENKO, elements_per_span=8)).discrete_track
+    assert given.elements_per_span == 8
+
+
+def test_switching_a_timoshenko_track_from_continuous_to_discrete_keeps_its_beam_keys(default_data):
+    with open(MODELS / "track_continuous.toml", "rb") as f:
+        table = {**tomllib.load(f)["track"], **TIMOSHENKO}
+    data = copy.deepcopy(default_data)
+    data["track"] = table
+    continuous = parse_scenario(copy.deepcopy(data)).continuous_track
+    data["track"] = {**table, "model": "discrete"}
+    discrete = parse_scenario(data).discrete_track
+    for key in ("beam", "rail_shear_stiffness", "rail_rotary_inertia", "rail_bending_stiffness"):
+        assert getattr(discrete, key) == getattr(continuous, key), key
+    assert discrete.continuous_equivalent().beam == "timoshenko"
 
 
 def test_a_bad_discrete_value_is_one_line_and_exit_status_2(tmp_path):
@@ -192,6 +223,31 @@ def test_the_receiver_is_the_tracks_own_sensor(bogie_runs):
     metrics = perfect.metrics("nonlinear")
     assert metrics["receiver_source"] == "discrete track sensors (no convolution)"
     assert metrics["max_abs_receiver_velocity_m_s"] == pytest.approx(np.abs(receiver.velocity).max())
+
+
+def test_a_slow_wheel_on_a_timoshenko_rail_deflects_it_by_the_static_line_with_shear(default_data):
+    from railexu.track.discrete import static_deflection
+
+    # 20 km/h: quasi-static (the first bending resonance of the track, ~100 Hz, is far above the
+    # wheel's passage time over a sleeper span, 0.11 s); the wheel passes the receiver at 54 ms
+    data = perfect_wheel(on_discrete(default_data, **TIMOSHENKO), duration=0.06, step=1e-4, speed_kmh=20.0)
+    data["receiver"] = {"position": 0.3}
+    run = run_discrete(data)
+    result, receiver = run.results["nonlinear"], run.receiver["nonlinear"]
+    track = result.track
+    assert (track.beam, track.elements_per_span) == ("timoshenko", 12)
+    wheel = result.wheels[0]
+    at = int(np.argmin(np.abs(wheel.position - receiver.receiver_position)))
+    x_receiver = track.to_rail(receiver.receiver_position)
+    expected = -static_deflection(track, [track.to_rail(wheel.position[at])], [wheel.contact_force[at]],
+                                  [x_receiver])[0]
+    euler = -static_deflection(dataclasses.replace(track, beam="euler"), [track.to_rail(wheel.position[at])],
+                               [wheel.contact_force[at]], [x_receiver])[0]
+    # the closed-form static line of the finite track on its supports (free-beam flexibility with
+    # the shear term u/(2 kappa G A)): the run is within 1 % of it (inertia at 20 km/h and the
+    # sleeper-passing ripple), while the Euler rail's line is more than 2 % away (shear flexibility)
+    assert receiver.displacement[at] == pytest.approx(expected, rel=0.01)
+    assert abs(euler / expected - 1.0) > 0.02
 
 
 # ---------------------------------------------------------------------------------------------
@@ -289,3 +345,35 @@ def test_railexu_track_writes_the_model_periodic_and_continuous_receptances(tmp_
     assert np.max(np.abs(cont[band])) > 3.0
     assert (tmp_path / "track" / "receptance.png").stat().st_size > 10_000
     assert "pinned-pinned" in done.stdout
+
+
+@pytest.mark.slow
+def test_railexu_track_on_a_timoshenko_rail_uses_its_elements_and_its_periodic_solution(tmp_path):
+    import math
+
+    path = tmp_path / "timoshenko.toml"
+    path.write_text(scenario_text(beam='"timoshenko"').replace(
+        'beam = "timoshenko"\n', 'beam = "timoshenko"\nrail_shear_stiffness = 2.49e8\nrail_rotary_inertia = 0.24\n', 1))
+    done = railexu("track", str(path), "--out", str(tmp_path / "track"), cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    table = np.genfromtxt(tmp_path / "track" / "receptance.csv", delimiter=",", names=True)
+    report = json.loads((tmp_path / "track" / "track_discrete.json").read_text())
+    assert report["discrete_track"]["beam"] == "timoshenko"
+    assert report["discrete_track"]["elements_per_span"] == 12
+    # the built Timoshenko model against the Timoshenko periodic solution: the issue's 0.5 dB (the
+    # model-level test measures 0.20 dB at 12 elements per span on 120 sleepers)
+    for where in ("over_sleeper", "midspan"):
+        diff = 20 * np.log10(table[f"{where}_magnitude_m_per_N"] / table[f"periodic_{where}_magnitude_m_per_N"])
+        assert np.max(np.abs(diff)) < 0.5, where
+    # the pinned-pinned frequency is the Timoshenko root (independent closed form here: the lower
+    # root of (m R/S) w^4 - (m + k^2 (R + m EI/S)) w^2 + EI k^4 = 0 at k = pi/d), below Euler's
+    ei, m, s, r, k = 6.42e6, 60.0, 2.49e8, 0.24, math.pi / 0.6
+    a, b, c = m * r / s, m + k * k * (r + m * ei / s), ei * k**4
+    expected = math.sqrt((b - math.sqrt(b * b - 4 * a * c)) / (2 * a)) / (2 * math.pi)
+    assert report["pinned_pinned_frequency_Hz"] == pytest.approx(expected, rel=1e-9)
+    assert expected < 0.95 * k * k * math.sqrt(ei / m) / (2 * math.pi)
+    # and the model's midspan peak sits within 10 % of it (the pads stiffen the rail at its supports)
+    frequency = table["frequency_Hz"]
+    band = (frequency > 850.0) & (frequency < 2000.0)          # above the pad resonance's decline
+    peak = frequency[band][np.argmax(table["midspan_magnitude_m_per_N"][band])]
+    assert abs(peak / expected - 1.0) < 0.1

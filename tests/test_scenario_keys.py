@@ -46,6 +46,12 @@ def _timoshenko(d):
     return d
 
 
+def _discrete_timoshenko(d):
+    d = _discrete(d)
+    d["track"].update(beam="timoshenko", rail_shear_stiffness=2.49e8, rail_rotary_inertia=0.24)
+    return d
+
+
 def _slab(d):
     for key in ("ballast_stiffness", "ballast_damping"):
         del d["track"][key]
@@ -162,6 +168,9 @@ def cases(f: dict[str, str]) -> dict[str, tuple]:
                                                  remove=["ballast_loss_factor"]),
         "ContinuousTrack.loss_transition_frequency": _with(_continuous, "track", "loss_transition_frequency", 0.0),
         "DiscreteTrack.model": (_discrete, lambda d: {**d, "track": dict(continuous)}),
+        "DiscreteTrack.beam": (_discrete, _discrete_timoshenko),
+        "DiscreteTrack.rail_shear_stiffness": _with(_discrete_timoshenko, "track", "rail_shear_stiffness", 2e8),
+        "DiscreteTrack.rail_rotary_inertia": _with(_discrete_timoshenko, "track", "rail_rotary_inertia", 0.2),
         "DiscreteTrack.rail_bending_stiffness": _with(_discrete, "track", "rail_bending_stiffness", 6e6),
         "DiscreteTrack.rail_mass_per_length": _with(_discrete, "track", "rail_mass_per_length", 55.0),
         "DiscreteTrack.rail_loss_factor": _with(_discrete, "track", "rail_loss_factor", 0.03),
@@ -260,14 +269,10 @@ def cases(f: dict[str, str]) -> dict[str, tuple]:
     }
 
 
-#: Keys a section accepts whose only allowed value is today's default (the discrete track's beam and
-#: support, which the Timoshenko rail and the modal slab extend), or that are refused with it (the
-#: Timoshenko rail's own keys): each is checked to parse at that value and to refuse another, naming it.
+#: Keys a section accepts whose only allowed value is today's default (the discrete track's support,
+#: which the floating slab extends): each is checked to parse at that value and to refuse another, naming it.
 SINGLE_VALUE_KEYS = {
-    "DiscreteTrack.beam": ("euler", "timoshenko"),
     "DiscreteTrack.support": ("ballast", "slab"),
-    "DiscreteTrack.rail_shear_stiffness": (None, 2.49e8),
-    "DiscreteTrack.rail_rotary_inertia": (None, 0.24),
 }
 
 

@@ -2,7 +2,7 @@
 
 What is built
 -------------
-* **Rail**: Euler-Bernoulli beam elements (Hermite cubic, ``elements_per_span`` per sleeper span,
+* **Rail**: Euler-Bernoulli (Hermite cubic) or Timoshenko (``track.beam``) beam elements (``elements_per_span`` per sleeper span,
   :mod:`railexu.model.discrete_rail`) in one ``ObjectGenericODE2`` holding the sparse mass,
   stiffness and (stiffness-proportional) damping matrices and the rail's weight as its constant
   force vector. Its coordinates (w, theta per beam node) live in ``NodeGenericODE2`` blocks of one

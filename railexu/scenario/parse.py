@@ -19,6 +19,7 @@ from railexu.defaults import defaults
 from railexu.errors import ScenarioError
 from railexu.scenario.train import parse_train, train_of
 from railexu.scenario.reader import _Table, read_toml
+from railexu.scenario.tracks import default_elements_per_span
 from railexu.scenario.sections import (COMPONENTS, WheelRow, Contact, ContinuousTrack, CorrugationComponent,
                                        FlatComponent, HarmonicComponent, MeasuredComponent, Profile,
                                        ProfileComponent, RandomComponent, Receiver, SampledComponent,
@@ -201,7 +202,7 @@ def _supported_rail(t: _Table, beams: list[str]) -> dict[str, Any]:
 
 
 #: The values the discrete track's ``beam`` and ``support`` accept (extended as models land).
-DISCRETE_RAIL_BEAMS = ["euler"]
+DISCRETE_RAIL_BEAMS = ["euler", "timoshenko"]
 DISCRETE_SUPPORTS = ["ballast"]
 
 
@@ -218,7 +219,7 @@ def _discrete_track(t: _Table, table: dict) -> DiscreteTrack:
     elif t.has("length"):
         length = t.number("length", low=0.0, unit="m")
         sleepers = max(2, math.ceil(length / values["sleeper_spacing"] - 1e-9))
-    elements = t.integer("elements_per_span", default_of(DiscreteTrack, "elements_per_span"), low=2)
+    elements = t.integer("elements_per_span", default_elements_per_span(values["beam"]), low=2)
     if elements % 2:
         raise ScenarioError(t.path("elements_per_span"), elements,
                             "an even integer >= 2 (the sleepers and the midspans sit on beam nodes)")

@@ -103,6 +103,16 @@ class ContinuousTrack(SupportedRail):
     loss_transition_frequency: float = from_defaults("track.loss_transition_frequency")
 
 
+def default_elements_per_span(beam: str) -> int:
+    """Rail elements per sleeper span a discrete track of ``beam`` has unless given (the
+    Timoshenko element converges more slowly: 12 per span for 0.2 dB to 3 kHz, where the Euler
+    element needs 4 for 0.02 dB)."""
+    from railexu.defaults import defaults
+
+    key = "track.timoshenko_elements_per_span" if beam == "timoshenko" else "track.elements_per_span"
+    return int(defaults[key])
+
+
 @dataclass(kw_only=True)
 class DiscreteTrack(SupportedRail):
     """A finite rail on discrete supports (pad, sleeper mass, ballast) every ``sleeper_spacing``,
@@ -128,9 +138,11 @@ class DiscreteTrack(SupportedRail):
         places it, ``end_clearance`` behind the last wheel at t = 0).
     end_clearance : float
         Least distance of every wheel (over the whole run) and of the receiver from a rail end, m.
-    elements_per_span : int
-        Euler beam elements per sleeper span (even, so that the sleepers and the midspans sit on
-        beam nodes).
+    elements_per_span : int or None
+        Rail beam elements per sleeper span (even, so that the sleepers and the midspans sit on
+        beam nodes); None: the default of the rail's beam theory, ``defaults["track.elements_per_span"]``
+        (Euler, 4) or ``defaults["track.timoshenko_elements_per_span"]`` (Timoshenko, 12), set
+        when the track is made.
     loss_reference_frequency : float
         f_r, Hz: where a loss factor equals the viscous damper that replaces it.
     contact_coupling : str
@@ -147,9 +159,13 @@ class DiscreteTrack(SupportedRail):
     sleepers: int | None = None
     rail_start: float | None = None
     end_clearance: float = from_defaults("track.end_clearance")
-    elements_per_span: int = from_defaults("track.elements_per_span")
+    elements_per_span: int | None = None
     loss_reference_frequency: float = from_defaults("track.loss_reference_frequency")
     contact_coupling: str = from_defaults("track.contact_coupling")
+
+    def __post_init__(self) -> None:
+        if self.elements_per_span is None:
+            self.elements_per_span = default_elements_per_span(self.beam)
 
     def coupling_for(self, step: float, scheme: str) -> str:
         """The contact coupling a run with time step ``step`` (s) and ``scheme`` uses."""
