@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from railexu.scenario import Scenario
+from railexu.scenario import Scenario, train_of
 from railexu.simulation import Result, resolve_track, simulate_all
 
 
@@ -31,6 +31,12 @@ class RunOutcome:
         Per contact model, the rail velocity at the receiver (empty without a receiver).
     spectra : dict of str to (centres_Hz, level_dB)
         Per contact model, the one-third-octave receiver velocity levels, dB re 1e-9 m/s.
+    ground_spectra : dict of str to railexu.post.spectra.ThirdOctaveSpectrum
+        Floating slab track: per contact model, the one-third-octave levels of the force per metre
+        into the ground under the receiver, dB re 1 N/m.
+    insertion_loss : dict or None
+        Floating slab track: its one-third-octave insertion loss against the ballasted track of the
+        same rail (:func:`slab_insertion_loss`).
     """
 
     scenario: Scenario
@@ -39,6 +45,8 @@ class RunOutcome:
     kernel: Any = None
     receiver: dict[str, Any] = field(default_factory=dict)
     spectra: dict[str, Any] = field(default_factory=dict)
+    ground_spectra: dict[str, Any] = field(default_factory=dict)
+    insertion_loss: dict[str, Any] | None = None
 
     def metrics(self, model: str) -> dict[str, Any]:
         """The key numbers of one contact model: the run's, the receiver's, the validity warning."""
@@ -100,11 +108,82 @@ def _discrete_receiver(outcome: RunOutcome) -> None:
             "max_abs_receiver_displacement_m": float(np.max(np.abs(receiver.displacement))),
             "rms_receiver_acceleration_m_s2": float(np.sqrt(np.mean(receiver.acceleration**2))),
             "max_abs_receiver_acceleration_m_s2": float(np.max(np.abs(receiver.acceleration))),
-            "rms_sleeper_velocity_m_s": float(np.sqrt(np.mean(receiver.sleeper_velocity**2))),
-            "max_abs_sleeper_velocity_m_s": float(np.max(np.abs(receiver.sleeper_velocity))),
             "receiver_source": receiver.info["source"],
         })
+        if receiver.sleeper_velocity is not None:
+            result.extra.update({
+                "rms_sleeper_velocity_m_s": float(np.sqrt(np.mean(receiver.sleeper_velocity**2))),
+                "max_abs_sleeper_velocity_m_s": float(np.max(np.abs(receiver.sleeper_velocity))),
+            })
+        if receiver.ground_force_per_length is not None:
+            _slab_receiver(outcome, model, result, receiver)
         result.extra.update(_receiver_warning(result, outcome.scenario.receiver.position))
+    if outcome.scenario.discrete_track.support == "slab":
+        first = next(iter(outcome.results.values()))
+        outcome.insertion_loss = slab_insertion_loss(outcome.scenario, first.statics.linear_stiffness)
+
+
+#: Reference of the ground force per metre's levels, N/m.
+GROUND_FORCE_REFERENCE = 1.0
+
+
+def _slab_receiver(outcome: RunOutcome, model: str, result, receiver) -> None:
+    """The floating slab under the receiver: its velocity, the force per metre into the ground and
+    that force's one-third-octave spectrum (dB re 1 N/m, the record from the track at rest)."""
+    from railexu.post.spectra import third_octave_spectrum
+    from railexu.track.slab import slab_resonance_frequency
+
+    q = receiver.ground_force_per_length
+    slab = outcome.scenario.discrete_track.slab
+    spectrum = third_octave_spectrum(receiver.time, q, GROUND_FORCE_REFERENCE, "N/m")
+    outcome.ground_spectra[model] = spectrum
+    result.extra.update({
+        "rms_slab_velocity_m_s": float(np.sqrt(np.mean(receiver.slab_velocity**2))),
+        "max_abs_slab_velocity_m_s": float(np.max(np.abs(receiver.slab_velocity))),
+        "max_ground_force_per_length_N_m": float(np.max(q)),
+        "rms_dynamic_ground_force_per_length_N_m": float(np.std(q)),
+        "slab_resonance_frequency_Hz": slab_resonance_frequency(slab),
+        "slab_and_rail_resonance_frequency_Hz": slab_resonance_frequency(
+            slab, outcome.scenario.discrete_track.rail_mass_per_length),
+    })
+
+
+def slab_insertion_loss(scenario: Scenario, contact_stiffness: float, low_Hz: float = 4.0,
+                        high_Hz: float = 1000.0, per_band: int = 8) -> dict[str, Any]:
+    """One-third-octave insertion loss of the scenario's floating slab against the ballasted track
+    of the same rail, pads, sleepers and ballast (its ``sleeper_mass`` and ``ballast_*`` keys), dB.
+
+    From the periodic (infinite track) solutions of :mod:`railexu.track.slab`, not from a second
+    run: the force per metre into the ground under the excitation (a pad / sleeper), excited by a
+    unit roughness under the leading wheel's unsprung mass on the linearised Hertz spring
+    (``contact_stiffness``, N/m; each track its own contact force), and by a unit force on the rail;
+    and the whole force into the ground (the classical definition). ``per_band`` log-spaced
+    frequencies per band from ``low_Hz`` to ``high_Hz`` (band centres), energy-averaged.
+    """
+    from railexu.bands import band_centres, band_edges
+    from railexu.track.slab import (band_insertion_loss, ballasted_total_ground_force, insertion_loss,
+                                    slab_periodic_response)
+    from railexu.vehicle import unsprung_mass
+
+    track = scenario.discrete_track
+    centres = band_centres(low_Hz, high_Hz)
+    lower, upper = band_edges(centres)
+    frequency = np.geomspace(lower[0], upper[-1], per_band * len(centres) + 1)
+    mass = unsprung_mass(train_of(scenario).vehicles[0])
+    narrow = {
+        "roughness": insertion_loss(track, track.slab, frequency, unsprung_mass=mass,
+                                    contact_stiffness=contact_stiffness),
+        "force": insertion_loss(track, track.slab, frequency),
+        # the whole force: as insertion_loss(..., total=True), with 100 sleepers each side for the
+        # ballasted track's sum of forces (9e-5 dB from 400 over 3.5-1100 Hz, 16 times faster)
+        "total_force": 20.0 * np.log10(
+            np.abs(ballasted_total_ground_force(track, frequency, supports=100))
+            / np.abs(slab_periodic_response(track, track.slab, frequency, 0.0, [0.0]).total_ground_force)),
+    }
+    bands = {key: band_insertion_loss(frequency, value, low_Hz, high_Hz)[1] for key, value in narrow.items()}
+    return {"method": "periodic (infinite track) solutions of the floating slab and the ballasted track",
+            "unsprung_mass_kg": mass, "contact_stiffness_N_m": contact_stiffness,
+            "band_centre_Hz": centres, **{f"insertion_loss_{key}_dB": value for key, value in bands.items()}}
 
 
 #: A peak contact force over this multiple of the static contact force is far outside the physics

@@ -83,22 +83,31 @@ class TrackReceiver:
         s (every time step).
     velocity, displacement, acceleration : ndarray
         Rail velocity (m/s), displacement (m) and acceleration (m/s^2) at the receiver.
-    sleeper_velocity, sleeper_displacement : ndarray
-        Of the sleeper nearest the receiver, m/s and m.
+    sleeper_velocity, sleeper_displacement : ndarray or None
+        Of the sleeper nearest the receiver, m/s and m (None on a floating slab).
     receiver_position : float
         Where the sensors are (the beam node nearest the requested position), m, scenario coordinate.
-    sleeper_position : float
-        Where that sleeper is, m, scenario coordinate.
+    sleeper_position : float or None
+        Where that sleeper is, m, scenario coordinate (None on a floating slab).
+    slab_velocity, slab_displacement : ndarray or None
+        Floating slab (``support = "slab"``): the slab under the receiver, m/s and m.
+    ground_force_per_length : ndarray or None
+        Floating slab: the force per metre the bearing puts into the ground under the receiver,
+        N/m, downward on the ground positive, from the track at rest under its own weight
+        (:func:`railexu.model.floating_slab.ground_force_per_length`).
     """
 
     time: np.ndarray
     velocity: np.ndarray
     displacement: np.ndarray
     acceleration: np.ndarray
-    sleeper_velocity: np.ndarray
-    sleeper_displacement: np.ndarray
+    sleeper_velocity: np.ndarray | None = None
+    sleeper_displacement: np.ndarray | None = None
     receiver_position: float
-    sleeper_position: float
+    sleeper_position: float | None = None
+    slab_velocity: np.ndarray | None = None
+    slab_displacement: np.ndarray | None = None
+    ground_force_per_length: np.ndarray | None = None
     info: dict[str, Any] = field(default_factory=dict)
 
     @property
@@ -351,6 +360,19 @@ def _track_receiver(mbs, scenario: Scenario, items, time: np.ndarray, keep: np.n
 
     track = items.track
     rest = items.receiver_rest
+    if track.support == "slab":
+        from railexu.model.floating_slab import ground_force_per_length
+
+        slab_w, slab_v = column("slab_displacement"), column("slab_velocity")
+        return TrackReceiver(time=time, velocity=column("receiver_velocity"),
+                             displacement=column("receiver_displacement") - rest["rail"],
+                             acceleration=column("receiver_acceleration"),
+                             slab_velocity=slab_v, slab_displacement=slab_w - rest["sleeper"],
+                             ground_force_per_length=ground_force_per_length(track, track.slab, slab_w, slab_v,
+                                                                             rest["sleeper"]),
+                             receiver_position=round(rail.receiver_position + track.rail_start, 9),
+                             info={"source": "floating slab track sensors (no convolution)",
+                                   "requested_position_m": scenario.receiver.position})
     return TrackReceiver(time=time, velocity=column("receiver_velocity"),
                          displacement=column("receiver_displacement") - rest["rail"],
                          acceleration=column("receiver_acceleration"),

@@ -11,7 +11,8 @@ import pytest
 import railexu.scenario as scenario_module
 from railexu.defaults import defaults
 from railexu.errors import ScenarioError
-from railexu.scenario import (COMPONENTS, Solver, Vehicle, input_keys, parse_scenario, section_classes)
+from railexu.scenario import (COMPONENTS, FloatingSlab, Solver, Vehicle, input_keys, parse_scenario,
+                              section_classes)
 
 MODELS = Path(__file__).resolve().parents[1] / "models"
 
@@ -50,6 +51,23 @@ def _discrete_timoshenko(d):
     d = _discrete(d)
     d["track"].update(beam="timoshenko", rail_shear_stiffness=2.49e8, rail_rotary_inertia=0.24)
     return d
+
+
+def _discrete_slab(d):
+    with open(MODELS / "track_floating_slab.toml", "rb") as f:
+        d["track"] = tomllib.load(f)["track"]
+    return d
+
+
+def _floating(key, value, remove=()):
+    """Case: the floating slab track with ``[track.slab] key = value``."""
+    def modified(d):
+        d = _discrete_slab(d)
+        for k in remove:
+            del d["track"]["slab"][k]
+        d["track"]["slab"][key] = value
+        return d
+    return _discrete_slab, modified
 
 
 def _slab(d):
@@ -169,6 +187,17 @@ def cases(f: dict[str, str]) -> dict[str, tuple]:
         "ContinuousTrack.loss_transition_frequency": _with(_continuous, "track", "loss_transition_frequency", 0.0),
         "DiscreteTrack.model": (_discrete, lambda d: {**d, "track": dict(continuous)}),
         "DiscreteTrack.beam": (_discrete, _discrete_timoshenko),
+        "DiscreteTrack.support": (_discrete, _discrete_slab),
+        "DiscreteTrack.slab": _floating("bearing_stiffness", 8e6),
+        "FloatingSlab.slab_bending_stiffness": _floating("slab_bending_stiffness", 2e8),
+        "FloatingSlab.slab_mass_per_length": _floating("slab_mass_per_length", 1200.0),
+        "FloatingSlab.bearing_stiffness": _floating("bearing_stiffness", 6e6),
+        "FloatingSlab.bearing_loss_factor": _floating("bearing_loss_factor", 0.3),
+        "FloatingSlab.bearing_damping": _floating("bearing_damping", 2e4, remove=["bearing_loss_factor"]),
+        "FloatingSlab.slab_loss_factor": _floating("slab_loss_factor", 0.1),
+        "FloatingSlab.slab_length": _floating("slab_length", 6.0),
+        "FloatingSlab.elements_per_span": _floating("elements_per_span", 6),
+        "FloatingSlab.loss_reference_frequency": _floating("loss_reference_frequency", 20.0),
         "DiscreteTrack.rail_shear_stiffness": _with(_discrete_timoshenko, "track", "rail_shear_stiffness", 2e8),
         "DiscreteTrack.rail_rotary_inertia": _with(_discrete_timoshenko, "track", "rail_rotary_inertia", 0.2),
         "DiscreteTrack.rail_bending_stiffness": _with(_discrete, "track", "rail_bending_stiffness", 6e6),
@@ -269,13 +298,6 @@ def cases(f: dict[str, str]) -> dict[str, tuple]:
     }
 
 
-#: Keys a section accepts whose only allowed value is today's default (the discrete track's support,
-#: which the floating slab extends): each is checked to parse at that value and to refuse another, naming it.
-SINGLE_VALUE_KEYS = {
-    "DiscreteTrack.support": ("ballast", "slab"),
-}
-
-
 def every_key() -> list[str]:
     """``Class.key`` of every key every section accepts, as the dataclasses declare them."""
     names = []
@@ -283,27 +305,15 @@ def every_key() -> list[str]:
         for cls in classes:
             names += [f"{cls.__name__}.{key}" for key in input_keys(cls)
                       if not (cls in COMPONENTS.values() and key == "kind")]  # kind: Profile.kind
-    return names
+    # the floating slab's keys: the [track.slab] table of a discrete track (DiscreteTrack.slab)
+    return names + [f"FloatingSlab.{key}" for key in input_keys(FloatingSlab)]
 
 
 def test_every_accepted_key_has_a_case_and_no_case_is_stale(tmp_path):
-    assert sorted([*cases(_files(tmp_path)), *SINGLE_VALUE_KEYS]) == sorted(every_key())
+    assert sorted(cases(_files(tmp_path))) == sorted(every_key())
 
 
-@pytest.mark.parametrize("name", sorted(SINGLE_VALUE_KEYS))
-def test_a_key_with_one_allowed_value_parses_it_and_refuses_another_naming_the_key(name, default_data):
-    key = name.split(".")[1]
-    allowed, refused = SINGLE_VALUE_KEYS[name]
-    data = _discrete(copy.deepcopy(default_data))
-    if allowed is not None:
-        data["track"][key] = allowed
-        assert getattr(parse_scenario(copy.deepcopy(data)).discrete_track, key) == allowed
-    data["track"][key] = refused
-    with pytest.raises(ScenarioError, match=rf"^\[track\] {key} = "):
-        parse_scenario(data)
-
-
-@pytest.mark.parametrize("name", sorted(set(every_key()) - set(SINGLE_VALUE_KEYS)))
+@pytest.mark.parametrize("name", sorted(every_key()))
 def test_every_accepted_key_changes_the_parsed_scenario(name, tmp_path, default_data):
     base, modified = cases(_files(tmp_path))[name]
     # the measured files are in mm only for the case that says so; the rest read positions in m

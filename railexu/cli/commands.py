@@ -92,9 +92,11 @@ def _discrete_track_command(args: argparse.Namespace, scenario) -> int:
     from railexu.export.folder import atomic_folder
 
     out = _out(args, "track", default_out(args.scenario, "track"))
-    with atomic_folder(out, "track", overwrite=args.overwrite) as work:
-        report = write_discrete_track_outputs(scenario.discrete_track, work)
     track = scenario.discrete_track
+    if track.support == "slab":
+        return _slab_track_command(args, track, out)
+    with atomic_folder(out, "track", overwrite=args.overwrite) as work:
+        report = write_discrete_track_outputs(track, work)
     print(f"track receptances written to {out}")
     print(f"  discrete track: {track.sleepers} sleepers at {track.sleeper_spacing:g} m, rail from "
           f"{track.rail_start:g} to {track.rail_start + track.length:g} m; pinned-pinned frequency "
@@ -102,6 +104,25 @@ def _discrete_track_command(args: argparse.Namespace, scenario) -> int:
     print(f"  built Exudyn model against the periodic solution ({report['frequency_range_Hz'][0]:g}-"
           f"{report['frequency_range_Hz'][1]:g} Hz): within {report['max_difference_over_sleeper_dB']:.3f} dB "
           f"over a sleeper, {report['max_difference_midspan_dB']:.3f} dB at midspan")
+    return 0
+
+
+def _slab_track_command(args: argparse.Namespace, track, out) -> int:
+    """``railexu track`` of a floating slab track: receptances, ground force and insertion loss
+    (receptance.csv/.png, insertion_loss.csv, track_slab.json)."""
+    from railexu.export.floating_slab_track import write_slab_track_outputs
+    from railexu.export.folder import atomic_folder
+
+    with atomic_folder(out, "track", overwrite=args.overwrite) as work:
+        report = write_slab_track_outputs(track, work)
+    print(f"floating slab track receptances and insertion loss written to {out}")
+    print(f"  {track.sleepers} pads at {track.sleeper_spacing:g} m; slab resonance "
+          f"{report['slab_resonance_frequency_Hz']:.1f} Hz ({report['slab_and_rail_resonance_frequency_Hz']:.1f} Hz "
+          f"with the rail)")
+    print(f"  built Exudyn model against the periodic solution ({report['frequency_range_Hz'][0]:g}-"
+          f"{report['frequency_range_Hz'][1]:g} Hz): within {report['max_difference_over_sleeper_dB']:.3f} dB "
+          f"over a pad, {report['max_difference_midspan_dB']:.3f} dB at midspan, "
+          f"{report['max_difference_ground_force_dB']:.3f} dB in the ground force")
     return 0
 
 

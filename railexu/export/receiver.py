@@ -22,10 +22,21 @@ TRACK_RECEIVER_COLUMNS = ["time_s", "rail_velocity_m_s", "rail_displacement_m", 
                           "sleeper_velocity_m_s", "sleeper_displacement_m"]
 
 
+#: Columns of receiver_velocity.csv on a floating slab track: the slab under the receiver instead of
+#: a sleeper, and the force per metre the bearing puts into the ground there (downward positive).
+SLAB_RECEIVER_COLUMNS = ["time_s", "rail_velocity_m_s", "rail_displacement_m", "rail_acceleration_m_s2",
+                         "slab_velocity_m_s", "slab_displacement_m", "ground_force_per_length_N_m"]
+
+
 def write_track_receiver(receiver, path: Path) -> Path:
     """receiver_velocity.csv of a discrete track: the rail's velocity, displacement and acceleration at
     the receiver and the nearest sleeper's velocity and displacement (upward; displacements from
-    the track at rest under its own weight), every time step, as its sensors recorded them."""
+    the track at rest under its own weight), every time step, as its sensors recorded them. On a
+    floating slab (:data:`SLAB_RECEIVER_COLUMNS`): the slab under the receiver and the ground force per metre."""
+    if receiver.ground_force_per_length is not None:
+        return write_csv(path, SLAB_RECEIVER_COLUMNS,
+                         [receiver.time, receiver.velocity, receiver.displacement, receiver.acceleration,
+                          receiver.slab_velocity, receiver.slab_displacement, receiver.ground_force_per_length])
     return write_csv(path, TRACK_RECEIVER_COLUMNS,
                      [receiver.time, receiver.velocity, receiver.displacement, receiver.acceleration,
                       receiver.sleeper_velocity, receiver.sleeper_displacement])
@@ -68,3 +79,24 @@ def receiver_spectrum_figure(spectra: dict, path: Path | list[Path]) -> list[Pat
     ax.grid(alpha=0.3, axis="y")
     fig.tight_layout()
     return save_figure(fig, path)
+
+
+def write_ground_force_spectrum(spectrum, path: Path) -> Path:
+    """ground_force_spectrum.csv: band_centre_Hz, nominal_centre_Hz, level_dB_re_1_N_m (the force per
+    metre into the ground under the receiver, one-third-octave bands)."""
+    return write_csv(path, ["band_centre_Hz", "nominal_centre_Hz", "level_dB_re_1_N_m"],
+                     [spectrum.centre_Hz, spectrum.nominal_Hz, spectrum.level_dB])
+
+
+#: Columns of insertion_loss.csv of a floating slab track (see :func:`railexu.runner.slab_insertion_loss`).
+INSERTION_LOSS_COLUMNS = ["band_centre_Hz", "nominal_centre_Hz", "insertion_loss_roughness_dB",
+                          "insertion_loss_force_dB", "insertion_loss_total_force_dB"]
+
+
+def write_insertion_loss(loss: dict, path: Path) -> Path:
+    """insertion_loss.csv: the floating slab's one-third-octave insertion loss against the ballasted
+    track (:data:`INSERTION_LOSS_COLUMNS`)."""
+    centres = loss["band_centre_Hz"]
+    return write_csv(path, INSERTION_LOSS_COLUMNS,
+                     [centres, [nominal_centre(c) for c in centres], loss["insertion_loss_roughness_dB"],
+                      loss["insertion_loss_force_dB"], loss["insertion_loss_total_force_dB"]])

@@ -11,8 +11,9 @@ import exudyn as exu
 import railexu
 from railexu.export.figures import bodies_figure, contact_force_figure, wheel_forces_figure
 from railexu.export.folder import atomic_folder
-from railexu.export.receiver import (receiver_spectrum_figure, receiver_velocity_figure,
-                                     write_receiver_spectrum, write_receiver_velocity, write_track_receiver)
+from railexu.export.receiver import (receiver_spectrum_figure, receiver_velocity_figure, write_ground_force_spectrum,
+                                     write_insertion_loss, write_receiver_spectrum, write_receiver_velocity,
+                                     write_track_receiver)
 from railexu.export.tables import write_bodies, write_json, write_time_history
 
 
@@ -30,11 +31,27 @@ def summary(outcome, model: str) -> dict[str, Any]:
         "contact_patch": contact_patch_summary(outcome.scenario, result.statics.contact_force),
         **track_summary(outcome.scenario, result),
         **({"track_fit": outcome.fit.to_dict()} if outcome.fit is not None else {}),
+        **_slab_summary(outcome, model),
         "profile": ([p.info for p in result.profiles] if len(result.profiles) > 1
                     else result.profiles[0].info),
         "scenario": outcome.scenario.to_dict(),
         "versions": versions(),
     }
+
+
+def _slab_summary(outcome, model: str) -> dict[str, Any]:
+    """A floating slab track: the ground force's one-third-octave spectrum (dB re 1 N/m) and the
+    insertion loss against the ballasted track."""
+    out: dict[str, Any] = {}
+    if model in outcome.ground_spectra:
+        spectrum = outcome.ground_spectra[model]
+        out["ground_force_spectrum"] = {"band_centre_Hz": spectrum.centre_Hz.tolist(),
+                                        "level_dB_re_1_N_m": spectrum.level_dB.tolist(),
+                                        "start_s": spectrum.start_s, "end_s": spectrum.end_s}
+    if outcome.insertion_loss is not None:
+        out["insertion_loss"] = {k: (v.tolist() if hasattr(v, "tolist") else v)
+                                 for k, v in outcome.insertion_loss.items()}
+    return out
 
 
 def track_summary(scenario, result) -> dict[str, Any]:
@@ -99,6 +116,10 @@ def write_model_folder(outcome, model: str, folder: Path) -> list[Path]:
         paths.append(write_track_receiver(outcome.receiver[model], folder / "receiver_velocity.csv"))
     elif model in outcome.receiver:
         paths.append(write_receiver_velocity(outcome.receiver[model], folder / "receiver_velocity.csv"))
+    if model in outcome.ground_spectra:
+        paths.append(write_ground_force_spectrum(outcome.ground_spectra[model], folder / "ground_force_spectrum.csv"))
+    if outcome.insertion_loss is not None:
+        paths.append(write_insertion_loss(outcome.insertion_loss, folder / "insertion_loss.csv"))
     if model in outcome.receiver:
         paths.append(write_receiver_spectrum(outcome.spectra[model], folder / "receiver_spectrum.csv"))
         paths += receiver_spectrum_figure({model: outcome.spectra[model]}, folder / "receiver_spectrum.png")

@@ -186,8 +186,9 @@ class ContactHub:
         ----------
         mbs : exudyn.MainSystem
             The system (the hub's object already added).
-        sleeper_nodes : list of int
-            The sleepers' ``Node1D`` numbers, in order along x.
+        sleeper_nodes : list of int or of (int, int)
+            The sleepers' ``Node1D`` numbers, in order along x (or, for what carries the pads of a
+            floating slab, the (node, coordinate) of the slab's w under each pad).
         sleeper_spacing : float
             d, m (the sleepers at (n + 1/2) d).
         """
@@ -197,7 +198,7 @@ class ContactHub:
         def values(mbs, t, sensorNumbers, factors, configuration):  # noqa: N803 (Exudyn's signature)
             if "ltg" not in cache:
                 cache["ltg"] = hub.global_indices(mbs)
-                cache["sleepers"] = [int(mbs.GetNodeODE2Index(n)) for n in sleeper_nodes]
+                cache["sleepers"] = [_ode2_index(mbs, n) for n in sleeper_nodes]
             ltg, sl = cache["ltg"], cache["sleepers"]
             q = mbs.systemData.GetODE2Coordinates()
             v = mbs.systemData.GetODE2Coordinates_t()
@@ -304,3 +305,10 @@ class DiscreteContactPoint:
             "approach": mbs.AddSensor(SensorUserFunction(sensorUserFunction=approach_sensor,
                                                          storeInternal=True, writeToFile=False)),
         }
+
+
+def _ode2_index(mbs, node) -> int:
+    """Global ODE2 index of a node's first coordinate, or of (node, coordinate)."""
+    if isinstance(node, tuple):
+        return int(mbs.GetNodeODE2Index(node[0])) + int(node[1])
+    return int(mbs.GetNodeODE2Index(node))

@@ -48,17 +48,17 @@ class DiscreteModelItems(ModelItems):
 
     Attributes
     ----------
-    rail : DiscreteTrackItems
-        The rail, sleepers, contact hub and the receiver sensors (``rail.sensors``).
+    rail : DiscreteTrackItems or FloatingSlabItems
+        The rail, sleepers (or slab), contact hub and the receiver sensors (``rail.sensors``).
     wheel_sensor : int
         The one sensor of every wheel's contact force, approach, rail and sleeper motion under it
         (columns :data:`WHEEL_COLUMNS` per wheel).
     receiver_rest : dict of str to float
-        Rail and sleeper displacement at the receiver at rest under the track's own weight only
+        Rail and sleeper (floating slab: the slab under the rail) displacement at the receiver at rest under the track's own weight only
         (no train), m: the receiver displacements are reported from there.
     """
 
-    rail: DiscreteTrackItems | None = None
+    rail: Any = None  # DiscreteTrackItems, or FloatingSlabItems with support = "slab"
     wheel_sensor: int = -1
     receiver_rest: dict[str, float] | None = None
 
@@ -115,11 +115,17 @@ def add_train_on_discrete_track(mbs, *, vehicles: Sequence[Any], first_axle_posi
     if len(profiles) != len(flat_loads):
         raise ValueError(f"need one profile per wheel: {len(profiles)} for {len(flat_loads)} wheels")
     receiver = None if receiver_position is None else track.to_rail(receiver_position)
-    rail = add_discrete_track(mbs, track, ground_marker=ground_marker, gravity=gravity,
-                              wheels=[StaticWheel(track.to_rail(x), q) for x, q in zip(flat_positions, flat_loads)],
-                              speed=speed, receiver_position=receiver, travel=speed * duration + 1e-6,
-                              end_clearance=max(track.end_clearance - 1e-6, 0.0),  # checked by the parser
-                              contact_coupling=contact_coupling)
+    common = dict(gravity=gravity,
+                  wheels=[StaticWheel(track.to_rail(x), q) for x, q in zip(flat_positions, flat_loads)],
+                  speed=speed, receiver_position=receiver, travel=speed * duration + 1e-6,
+                  end_clearance=max(track.end_clearance - 1e-6, 0.0),  # checked by the parser
+                  contact_coupling=contact_coupling)
+    if track.support == "slab":  # the rail on pads on the floating slab (its bearing to rigid ground)
+        from railexu.model.floating_slab import add_floating_slab_track
+
+        rail = add_floating_slab_track(mbs, track, track.slab, **common)
+    else:
+        rail = add_discrete_track(mbs, track, ground_marker=ground_marker, **common)
     deflections = [static_deflection(q, hertz_constant) for q in flat_loads]
     wheel_displacements = [p.static_rail_displacement - d for p, d in zip(rail.contact_points, deflections)]
     items = DiscreteModelItems(ground_node=ground_node, ground_marker=ground_marker, vehicles=[], wheels=[],
@@ -150,7 +156,7 @@ def add_train_on_discrete_track(mbs, *, vehicles: Sequence[Any], first_axle_posi
                                            position_start=wheel.position))
             index += 1
     hub = rail.contact_points[0].hub
-    items.wheel_sensor = hub.add_wheel_sensor(mbs, rail.sleeper_nodes, track.sleeper_spacing)
+    items.wheel_sensor = hub.add_wheel_sensor(mbs, _pad_supports(rail), track.sleeper_spacing)
     for i, (model, wheel) in enumerate(zip(items.wheels, [w.wheel for w in items.wheels])):
         model.sensors = {name: items.wheel_sensor for name in WHEEL_COLUMNS}
         model.columns = {name: 1 + 6 * i + c for c, name in enumerate(WHEEL_COLUMNS)}
@@ -163,22 +169,45 @@ def add_train_on_discrete_track(mbs, *, vehicles: Sequence[Any], first_axle_posi
     return items
 
 
-def _static_sleeper(rail: DiscreteTrackItems, track: DiscreteTrack, x: float) -> float:
-    """Static sleeper displacement at rail position x (linear between the sleepers either side), m."""
+def _is_slab(rail) -> bool:
+    return hasattr(rail, "slab_mesh")
+
+
+def _pad_supports(rail) -> list:
+    """What carries each pad: the sleepers' nodes, or (block, coordinate) of the slab's w under each pad."""
+    if _is_slab(rail):
+        return [rail.slab_coordinate(int(n)) for n in rail.slab_mesh.pad_nodes]
+    return rail.sleeper_nodes
+
+
+def _pad_support_static(rail, static):
+    """Static displacement of what carries each pad (sleeper, or the slab under the pad), m."""
+    lower = static[2 * rail.mesh.nodes:]
+    return lower[2 * rail.slab_mesh.pad_nodes] if _is_slab(rail) else lower
+
+
+def _static_sleeper(rail, track: DiscreteTrack, x: float) -> float:
+    """Static sleeper (or slab under the pads) displacement at rail position x (linear between the
+    pads either side), m."""
     import numpy as np
 
-    sleepers = rail.static_coordinates[2 * rail.mesh.nodes:]
-    return float(np.interp(x, track.sleeper_positions(), sleepers))
+    return float(np.interp(x, track.sleeper_positions(), _pad_support_static(rail, rail.static_coordinates)))
 
 
 def _receiver_rest(rail: DiscreteTrackItems, track: DiscreteTrack, gravity: float) -> dict[str, float]:
     """Rail and nearest-sleeper displacement at the receiver under the track's own weight alone, m."""
     from railexu.model.discrete_track import static_solution
 
-    rest = static_solution(track, [], gravity, rail.mesh)
     h = rail.mesh.element_length
     node = int(round(rail.receiver_position / h))
     e = min(node, rail.mesh.elements - 1)
     xi = node - e
-    return {"rail": float(hermite(float(xi), h) @ rest[2 * e:2 * e + 4]),
-            "sleeper": float(rest[2 * rail.mesh.nodes + rail.receiver_sleeper])}
+    if _is_slab(rail):  # the rail and the slab under the receiver
+        from railexu.model.floating_slab import floating_slab_static_solution
+
+        rest = floating_slab_static_solution(track, track.slab, [], gravity, rail.mesh, rail.slab_mesh)
+        lower = float(rest[2 * rail.mesh.nodes + 2 * rail.slab_receiver_node])
+    else:
+        rest = static_solution(track, [], gravity, rail.mesh)
+        lower = float(rest[2 * rail.mesh.nodes + rail.receiver_sleeper])
+    return {"rail": float(hermite(float(xi), h) @ rest[2 * e:2 * e + 4]), "sleeper": lower}

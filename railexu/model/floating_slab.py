@@ -203,6 +203,8 @@ class FloatingSlabItems:
         One per wheel.
     receiver_position : float
         Rail beam node of the receiver, m (the slab node under it is at the same x).
+    slab_receiver_node : int
+        The slab node under the receiver.
     sensors : dict of str to int
         ``receiver_displacement``, ``receiver_velocity``, ``receiver_acceleration`` (rail; columns
         time, w, theta; upward), ``slab_displacement``, ``slab_velocity`` (slab under the receiver).
@@ -218,6 +220,7 @@ class FloatingSlabItems:
     contact_points: list[DiscreteContactPoint]
     receiver_position: float
     sensors: dict[str, int]
+    slab_receiver_node: int
     static_coordinates: np.ndarray
     layout: Any = field(repr=False)
     slab_layout: Any = field(repr=False)
@@ -251,13 +254,15 @@ def _matrix(a) -> exu.MatrixContainer:
 
 def add_floating_slab_track(mbs, track: DiscreteTrack, slab: FloatingSlab, *, gravity: float,
                             wheels: Sequence[Any] = (), speed: float = 0.0, receiver_position: float | None = None,
-                            travel: float | None = None, end_clearance: float = 3.0) -> FloatingSlabItems:
+                            travel: float | None = None, end_clearance: float = 3.0,
+                            contact_coupling: str = "implicit") -> FloatingSlabItems:
     """Add the floating slab track (rail, pads, slab, bearing), one contact point per wheel and the receiver sensors.
 
     Parameters as :func:`railexu.model.discrete_track.add_discrete_track` (``wheels`` with
     ``position``, m, and ``static_force``, N; ``speed`` m/s; ``receiver_position`` m, rounded to a
     rail node; ``travel`` m; ``end_clearance`` m), plus ``slab``. The bearing acts against fixed
     ground (it is part of the track's stiffness matrix): no ground marker is needed.
+    ``contact_coupling``: ``"implicit"`` or ``"predicted"``, as there.
 
     Returns
     -------
@@ -296,7 +301,14 @@ def add_floating_slab_track(mbs, track: DiscreteTrack, slab: FloatingSlab, *, gr
                                                    massMatrix=_matrix(mass), stiffnessMatrix=_matrix(stiffness),
                                                    dampingMatrix=_matrix(damping),
                                                    forceVector=list(gravity * weight)))
-    hub = ContactHub(mesh, layout)
+    if contact_coupling == "implicit":
+        hub = ContactHub(mesh, layout)
+    elif contact_coupling == "predicted":
+        from railexu.model.discrete_predicted import PredictedContactHub
+
+        hub = PredictedContactHub(mesh, layout)
+    else:
+        raise ValueError(f"contact_coupling must be 'implicit' or 'predicted', not {contact_coupling!r}")
     contact_points = []
     for w in wheels:
         e, xi = mesh.element_at(w.position)
@@ -319,7 +331,8 @@ def add_floating_slab_track(mbs, track: DiscreteTrack, slab: FloatingSlab, *, gr
     }
     return FloatingSlabItems(mesh=mesh, slab_mesh=slabs, track_object=track_object, rail_blocks=layout.blocks,
                              slab_blocks=slab_layout.blocks, contact_points=contact_points,
-                             receiver_position=receiver_node * h, sensors=sensors, static_coordinates=static,
+                             receiver_position=receiver_node * h, sensors=sensors, slab_receiver_node=slab_receiver,
+                             static_coordinates=static,
                              layout=layout, slab_layout=slab_layout)
 
 
@@ -343,7 +356,9 @@ def model_slab_response(mbs, items: FloatingSlabItems, frequency, force_position
     displacements in the force's direction at ``response_positions`` (m, rail nodes; the slab node
     at the same x). Returns two arrays of shape ``(len(frequency), len(response_positions))``.
     """
-    m, k, d = (sp.csc_matrix(a) for a in mbs.ComputeLinearizedSystem())
+    from railexu.model.discrete_track import _sparse_settings
+
+    m, k, d = (sp.csc_matrix(a) for a in mbs.ComputeLinearizedSystem(_sparse_settings()))
     h = items.mesh.element_length
 
     def dof(coordinate):

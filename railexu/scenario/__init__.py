@@ -15,7 +15,7 @@ from railexu.scenario.parse import BUILTIN_SPECTRA, load_scenario, parse_scenari
 from railexu.scenario.reader import _Table, read_text, read_toml
 from railexu.scenario.train import TrainSection, WheelIrregularity, train_of
 from railexu.scenario.sections import (COMPONENTS, Bogie, Contact, ContinuousTrack, CorrugationComponent,
-                                       DiscreteTrack, SupportedRail,
+                                       DiscreteTrack, FloatingSlab, SupportedRail,
                                        FlatComponent, HarmonicComponent, MeasuredComponent, Profile,
                                        ProfileComponent, RandomComponent, Receiver, SampledComponent,
                                        Scenario, Slab, Solver, TwoDofTrack, Vehicle, PaperWheel, WheelRow, default_of,
@@ -23,7 +23,7 @@ from railexu.scenario.sections import (COMPONENTS, Bogie, Contact, ContinuousTra
 
 __all__ = [
     "BUILTIN_SPECTRA", "COMPONENTS", "Bogie", "Contact", "ContinuousTrack", "CorrugationComponent",
-    "DiscreteTrack", "SupportedRail",
+    "DiscreteTrack", "FloatingSlab", "SupportedRail",
     "FlatComponent", "HarmonicComponent", "MeasuredComponent", "Profile", "ProfileComponent",
     "RandomComponent", "Receiver", "SampledComponent", "Scenario", "Slab", "Solver", "TwoDofTrack",
     "Vehicle", "PaperWheel", "WheelRow", "_Table", "default_of", "from_defaults", "input_keys", "load_scenario", "parse_scenario",

@@ -24,7 +24,7 @@ from railexu.scenario.sections import (COMPONENTS, WheelRow, Contact, Continuous
                                        FlatComponent, HarmonicComponent, MeasuredComponent, Profile,
                                        ProfileComponent, RandomComponent, Receiver, SampledComponent,
                                        Scenario, Slab, Solver, TwoDofTrack, PaperWheel, default_of,
-                                       DiscreteTrack, SupportedRail,
+                                       DiscreteTrack, FloatingSlab, SupportedRail,
                                        input_keys, section_classes)
 
 
@@ -78,6 +78,9 @@ def parse_scenario(data: dict[str, Any], base: Path | str = ".") -> Scenario:
     track, supported, support = _track(data["track"])
     continuous = supported if isinstance(supported, ContinuousTrack) else None
     discrete = supported if isinstance(supported, DiscreteTrack) else None
+    if discrete is not None and top.has("slab"):
+        raise ScenarioError("[slab]", data["slab"], 'not with [track] model = "discrete": its floating slab is '
+                                                    '[track.slab] (support = "slab"), on rigid ground')
     slab = _slab(data.get("slab"), support)
     contact = _contact(data["contact"], wheel_radius, base)
     profile = _profile(data.get("profile", {}), base, "profile", wheel_radius)
@@ -203,13 +206,21 @@ def _supported_rail(t: _Table, beams: list[str]) -> dict[str, Any]:
 
 #: The values the discrete track's ``beam`` and ``support`` accept (extended as models land).
 DISCRETE_RAIL_BEAMS = ["euler", "timoshenko"]
-DISCRETE_SUPPORTS = ["ballast"]
+DISCRETE_SUPPORTS = ["ballast", "slab"]
 
 
 def _discrete_track(t: _Table, table: dict) -> DiscreteTrack:
     """``[track] model = "discrete"``; the length and the rail's place are settled by :func:`_size_discrete`."""
     support = t.choice("support", DISCRETE_SUPPORTS, default_of(DiscreteTrack, "support"))
     values = _supported_rail(t, DISCRETE_RAIL_BEAMS)
+    slab = None
+    if support == "slab":
+        if not t.has("slab"):
+            raise ScenarioError("[track.slab]", None, 'required with [track] model = "discrete", support = "slab" '
+                                                      "(the slab and its bearing)")
+        slab = _floating_slab(table["slab"], values["sleeper_spacing"])
+    elif t.has("slab"):
+        raise ScenarioError("[track.slab]", table["slab"], 'only with [track] support = "slab"')
     sleepers = None
     if t.has("sleepers") and t.has("length"):
         raise ScenarioError(t.path("sleepers/length"), [table["sleepers"], table["length"]],
@@ -224,7 +235,7 @@ def _discrete_track(t: _Table, table: dict) -> DiscreteTrack:
         raise ScenarioError(t.path("elements_per_span"), elements,
                             "an even integer >= 2 (the sleepers and the midspans sit on beam nodes)")
     return DiscreteTrack(
-        support=support, **values, sleepers=sleepers,
+        support=support, slab=slab, **values, sleepers=sleepers,
         rail_start=t.number("rail_start", None, unit="m"),
         end_clearance=t.number("end_clearance", default_of(DiscreteTrack, "end_clearance"), low=0.0,
                                low_open=False, unit="m"),
@@ -234,6 +245,35 @@ def _discrete_track(t: _Table, table: dict) -> DiscreteTrack:
         contact_coupling=t.choice("contact_coupling", ["auto", "implicit", "predicted"],
                                   default_of(DiscreteTrack, "contact_coupling")),
     )
+
+
+def _floating_slab(table: Any, sleeper_spacing: float) -> FloatingSlab:
+    """``[track.slab]``: the floating slab and its bearing, per rail (keys of
+    :class:`~railexu.scenario.tracks.FloatingSlab`)."""
+    t = _Table(table, "track.slab", input_keys(FloatingSlab))
+    values: dict[str, Any] = dict(
+        slab_bending_stiffness=t.number("slab_bending_stiffness", low=0.0, unit="N m^2"),
+        slab_mass_per_length=t.number("slab_mass_per_length", low=0.0, unit="kg/m"),
+        bearing_stiffness=t.number("bearing_stiffness", low=0.0, unit="N/m^2"),
+        slab_loss_factor=t.number("slab_loss_factor", default_of(FloatingSlab, "slab_loss_factor"),
+                                  low=0.0, low_open=False),
+        slab_length=t.number("slab_length", None, low=0.0, unit="m"),
+        elements_per_span=t.integer("elements_per_span", default_of(FloatingSlab, "elements_per_span"), low=2),
+        loss_reference_frequency=t.number("loss_reference_frequency", None, low=0.0, unit="Hz"),
+    )
+    if t.one_of("bearing_loss_factor", "bearing_damping") == "bearing_loss_factor":
+        values["bearing_loss_factor"] = t.number("bearing_loss_factor", low=0.0, low_open=False)
+    else:
+        values["bearing_damping"] = t.number("bearing_damping", low=0.0, low_open=False, unit="N s/m^2")
+    if values["elements_per_span"] % 2:
+        raise ScenarioError(t.path("elements_per_span"), values["elements_per_span"],
+                            "an even integer >= 2 (the pads sit on slab nodes)")
+    length = values["slab_length"]
+    if length is not None and abs(length / sleeper_spacing - round(length / sleeper_spacing)) > 1e-9:
+        raise ScenarioError(t.path("slab_length"), length,
+                            f"a whole number of sleeper spacings ({sleeper_spacing:g} m), or leave it out "
+                            "for one slab over the whole track")
+    return FloatingSlab(**values)
 
 
 def _size_discrete(track: DiscreteTrack, wheel_starts: list[float], travel: float,
@@ -253,8 +293,15 @@ def _size_discrete(track: DiscreteTrack, wheel_starts: list[float], travel: floa
                             f"a number <= {low:g} m: the last wheel (or the receiver) must stay end_clearance = "
                             f"{clearance:g} m from the rail's start")
     needed = max(2, math.ceil((high - track.rail_start) / d - 1e-9))
+    segment = None if track.slab is None or track.slab.slab_length is None else round(track.slab.slab_length / d)
+    if segment is not None:  # whole slab segments
+        needed = math.ceil(needed / segment) * segment
     if track.sleepers is None:
         track.sleepers = needed
+    elif segment is not None and track.sleepers % segment:
+        raise ScenarioError(f"[track] {key}", given[key],
+                            f"a whole number of slab segments ([track.slab] slab_length = {track.slab.slab_length:g} m"
+                            f" = {segment} sleeper spacings)")
     elif track.sleepers < needed:
         value = given[key]
         raise ScenarioError(f"[track] {key}", value,

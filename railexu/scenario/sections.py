@@ -29,7 +29,7 @@ from railexu.scenario.components import (COMPONENTS, CorrugationComponent, FlatC
                                          HarmonicComponent, MeasuredComponent, Profile, ProfileComponent,
                                          RandomComponent, SampledComponent)
 from railexu.scenario.keys import default_of, from_defaults, input_keys  # noqa: F401
-from railexu.scenario.tracks import ContinuousTrack, DiscreteTrack, SupportedRail  # noqa: F401
+from railexu.scenario.tracks import ContinuousTrack, DiscreteTrack, FloatingSlab, SupportedRail  # noqa: F401
 
 
 @dataclass(kw_only=True)

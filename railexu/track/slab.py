@@ -38,75 +38,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from railexu.bands import band_centres, band_edges
+from railexu.scenario.tracks import FloatingSlab  # noqa: F401 (the [track.slab] dataclass, kept importable here)
 from railexu.track.discrete import DiscreteTrack, free_beam_waves, periodic_receptance
 
 # as railexu.track.discrete: a tiny loss so that an undamped propagating wave decays (Im k > 0)
 _LIMITING_ABSORPTION = 1e-9
-
-
-@dataclass(kw_only=True)
-class FloatingSlab:
-    """A continuous concrete slab on a resilient bearing, per rail, SI units.
-
-    Attributes
-    ----------
-    slab_bending_stiffness : float
-        E*I of the slab's share under one rail, N m^2.
-    slab_mass_per_length : float
-        Slab mass per metre under one rail, kg/m.
-    bearing_stiffness : float
-        Bearing stiffness per metre of slab under one rail, N/m^2 (N/m per m).
-    bearing_loss_factor : float or None
-        Bearing loss factor, 1 (or give ``bearing_damping``).
-    bearing_damping : float or None
-        Bearing viscous damping per metre, N s/m^2.
-    slab_loss_factor : float
-        Loss factor of the slab's bending stiffness, 1.
-    slab_length : float or None
-        Length of one slab segment, m, a whole number of sleeper spacings (segments free at their
-        ends, joined only through the rail); None: one slab over the whole track.
-    elements_per_span : int
-        Slab beam elements per pad spacing in the Exudyn model (even, so that pads sit on nodes).
-    loss_reference_frequency : float or None
-        Frequency at which the bearing's and the slab's loss factors become viscous dampers, Hz;
-        None: the mass-spring-mass resonance ``sqrt(k_bearing / m_slab) / (2 pi)``, where the
-        bearing's damping matters most (the track's 500 Hz would leave the slab nearly undamped
-        at 10-100 Hz: an equivalent loss factor of eta f / 500 Hz).
-    """
-
-    slab_bending_stiffness: float
-    slab_mass_per_length: float
-    bearing_stiffness: float
-    bearing_loss_factor: float | None = None
-    bearing_damping: float | None = None
-    slab_loss_factor: float = 0.0
-    slab_length: float | None = None
-    elements_per_span: int = 4
-    loss_reference_frequency: float | None = None
-
-    @property
-    def reference_frequency(self) -> float:
-        """The frequency at which loss factors become viscous dampers, Hz."""
-        if self.loss_reference_frequency is not None:
-            return float(self.loss_reference_frequency)
-        return math.sqrt(self.bearing_stiffness / self.slab_mass_per_length) / (2.0 * math.pi)
-
-    def bearing_viscous_damping(self, track: DiscreteTrack | None = None) -> float:
-        """Bearing damper of the time-domain model, N s/m^2 (``track`` unused, kept for symmetry)."""
-        if self.bearing_damping is not None:
-            return float(self.bearing_damping)
-        return (self.bearing_loss_factor or 0.0) * self.bearing_stiffness / (2.0 * math.pi * self.reference_frequency)
-
-    def slab_stiffness_damping(self, track: DiscreteTrack | None = None) -> float:
-        """Stiffness-proportional slab damping beta of the time-domain model, s."""
-        return self.slab_loss_factor / (2.0 * math.pi * self.reference_frequency)
-
-    def bearing_dynamic_stiffness(self, track: DiscreteTrack, omega, *, hysteretic: bool = False) -> np.ndarray:
-        """Bearing dynamic stiffness per metre, N/m^2, ``exp(i omega t)``."""
-        omega = np.asarray(omega, dtype=float)
-        if hysteretic and self.bearing_damping is None:
-            return self.bearing_stiffness * (1.0 + 1j * (self.bearing_loss_factor or 0.0) * np.sign(omega))
-        return self.bearing_stiffness + 1j * omega * self.bearing_viscous_damping(track)
 
 
 def slab_resonance_frequency(slab: FloatingSlab, rail_mass_per_length: float = 0.0) -> float:
