@@ -204,3 +204,24 @@ def test_railexu_track_on_a_floating_slab_writes_model_periodic_and_insertion_lo
     report = json.loads((tmp_path / "t" / "track_slab.json").read_text())
     assert report["slab_resonance_frequency_Hz"] == pytest.approx(math.sqrt(k / 1312.5) / (2 * math.pi))
     assert (tmp_path / "t" / "receptance.png").stat().st_size > 10_000
+
+
+@pytest.mark.slow
+def test_predicted_contacts_on_the_slab_give_the_implicit_flat_impact():
+    from railexu.runner import run_scenario
+
+    with open(SLAB_MODEL, "rb") as f:
+        data = tomllib.load(f)
+    data["solver"].update(duration=0.015, step=1e-5)
+    data["receiver"]["position"] = 0.5
+    data["contact"]["model"] = "nonlinear"
+    data["bogie"]["profiles"][0]["start"] = 0.3          # the flat hits at 11 ms
+    runs = {}
+    for coupling in ("implicit", "predicted"):
+        data["track"]["contact_coupling"] = coupling
+        runs[coupling] = run_scenario(parse_scenario(copy.deepcopy(data)))
+    implicit, predicted = (runs[c].results["nonlinear"].wheels[0].contact_force for c in ("implicit", "predicted"))
+    assert implicit.max() > 2.5 * implicit[0]                 # the impact
+    # the predicted (once-a-step) loads at 1e-5 s against the Newton-coupled contact: as on the
+    # ballasted track (5e-5 of the peak there), 4e-5 measured; 1e-3 allowed
+    assert np.max(np.abs(predicted - implicit)) < 1e-3 * implicit.max()
