@@ -16,7 +16,9 @@ and what it is in ``long_name``, as the CF conventions name them)::
         /receiver/                     with a [receiver]: time (s), rail_velocity (m/s) and each
                                        wheel's share wheel1, ... (continuous track), or the track's
                                        sensors rail_displacement, rail_acceleration,
-                                       sleeper_velocity, sleeper_displacement (discrete track);
+                                       sleeper_velocity, sleeper_displacement (discrete track;
+                                       slab_velocity, slab_displacement, ground_force_per_length
+                                       on a floating slab);
                                        attrs: position_m
 
 MATLAB reads it with ``h5read(file, "/nonlinear/wheel1/contact_force")`` and ``h5readatt``;
@@ -70,6 +72,9 @@ TRACK_RECEIVER_CHANNELS = (
     ("acceleration", "m/s^2", "vertical rail acceleration at the receiver, upward"),
     ("sleeper_velocity", "m/s", "vertical velocity of the sleeper nearest the receiver, upward"),
     ("sleeper_displacement", "m", "vertical displacement of the sleeper nearest the receiver, upward"),
+    ("slab_velocity", "m/s", "vertical velocity of the floating slab under the receiver, upward"),
+    ("slab_displacement", "m", "vertical displacement of the floating slab under the receiver, upward"),
+    ("ground_force_per_length", "N/m", "force per metre into the ground under the receiver, from the track at rest"),
 )
 
 
@@ -122,9 +127,9 @@ def write_histories_hdf5(path: Path, scenario, views: dict[str, Any], receivers:
                 rt = _time(r, "time", v.time, "time of the receiver velocity")
                 _dataset(r, "rail_velocity", v.velocity, "m/s", "vertical rail velocity at the receiver, upward", rt)
                 for name, unit, what in TRACK_RECEIVER_CHANNELS:
-                    if hasattr(v, name):  # a discrete track's own sensors
-                        _dataset(r, f"rail_{name}" if "sleeper" not in name else name, getattr(v, name),
-                                 unit, what, rt)
+                    if getattr(v, name, None) is not None:  # a discrete track's own sensors
+                        _dataset(r, f"rail_{name}" if name in ("displacement", "acceleration") else name,
+                                 getattr(v, name), unit, what, rt)
                 for i, share in enumerate(getattr(v, "shares", ())):  # the convolution's per-wheel parts
                     _dataset(r, f"wheel{i + 1}", share, "m/s", f"wheel {i + 1}'s share of the rail velocity", rt)
     return path

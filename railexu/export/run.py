@@ -12,8 +12,9 @@ from railexu.export.force_spectra import force_spectrum_figure, write_force_psd,
 from railexu.export.histories import StoredRate, history_stem, stored_rate, stored_view, write_csv_histories
 from railexu.export.metadata import run_metadata, versions
 from railexu.export.receiver import (receiver_motion_figure, receiver_spectrum_figure, receiver_velocity_figure,
-                                     write_receiver_motion, write_receiver_psd, write_receiver_spectrum,
-                                     write_receiver_velocity, write_track_receiver)
+                                     write_ground_force_spectrum, write_insertion_loss, write_receiver_motion,
+                                     write_receiver_psd, write_receiver_spectrum, write_receiver_velocity,
+                                     write_track_receiver)
 from railexu.export.tables import write_bodies, write_summary_json
 from railexu.export.units import with_units
 from railexu.post.run_analysis import spectra_summary
@@ -31,6 +32,7 @@ def summary(outcome, model: str) -> dict[str, Any]:
         "contact_patch": contact_patch_summary(outcome.scenario, result.statics.contact_force),
         **{k: with_units(v) for k, v in track_summary(outcome.scenario, result).items()},
         **({"track_fit": with_units(outcome.fit.to_dict())} if outcome.fit is not None else {}),
+        **_slab_summary(outcome, model),
         "profile": with_units([p.info for p in result.profiles] if len(result.profiles) > 1
                               else result.profiles[0].info),
         "scenario": with_units(outcome.scenario.to_dict()),
@@ -39,6 +41,21 @@ def summary(outcome, model: str) -> dict[str, Any]:
         "metadata": run_metadata(outcome.scenario),
         **({"spectra": spectra_summary(outcome.analysis[model])} if model in outcome.analysis else {}),
     })
+
+
+def _slab_summary(outcome, model: str) -> dict[str, Any]:
+    """A floating slab track: the ground force's one-third-octave spectrum (dB re 1 N/m) and the
+    insertion loss against the ballasted track."""
+    out: dict[str, Any] = {}
+    if model in outcome.ground_spectra:
+        spectrum = outcome.ground_spectra[model]
+        out["ground_force_spectrum"] = {"band_centre_Hz": spectrum.centre_Hz.tolist(),
+                                        "level_dB_re_1_N_m": spectrum.level_dB.tolist(),
+                                        "start_s": spectrum.start_s, "end_s": spectrum.end_s}
+    if outcome.insertion_loss is not None:
+        out["insertion_loss"] = {k: (v.tolist() if hasattr(v, "tolist") else v)
+                                 for k, v in outcome.insertion_loss.items()}
+    return out
 
 
 def track_summary(scenario, result) -> dict[str, Any]:
@@ -123,6 +140,10 @@ def write_model_folder(outcome, model: str, folder: Path, view=None) -> list[Pat
     if model in outcome.receiver and csv:
         write = write_track_receiver if outcome.scenario.discrete_track is not None else write_receiver_velocity
         paths.append(write(outcome.receiver[model], folder / "receiver_velocity.csv"))
+    if model in outcome.ground_spectra:
+        paths.append(write_ground_force_spectrum(outcome.ground_spectra[model], folder / "ground_force_spectrum.csv"))
+    if outcome.insertion_loss is not None:
+        paths.append(write_insertion_loss(outcome.insertion_loss, folder / "insertion_loss.csv"))
     return paths
 
 
