@@ -135,7 +135,8 @@ def test_the_slab_run_writes_the_ground_force_its_spectrum_and_the_insertion_los
     receiver = outcome.receiver["nonlinear"]
     assert np.allclose(rows[:, 6], receiver.ground_force_per_length, rtol=1e-6, atol=1e-6)
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["max_ground_force_per_length_N_m"] == pytest.approx(receiver.ground_force_per_length.max())
+    # summary.json rounds to six significant digits: 1e-5 relative
+    assert summary["max_ground_force_per_length_N_m"] == pytest.approx(receiver.ground_force_per_length.max(), rel=1e-5)
     assert summary["receiver_source"] == "floating slab track sensors (no convolution)"
     # the spectrum is that of the ground force history (railexu.post.spectra), dB re 1 N/m
     from railexu.post.spectra import third_octave_spectrum
@@ -143,10 +144,10 @@ def test_the_slab_run_writes_the_ground_force_its_spectrum_and_the_insertion_los
     spectrum = third_octave_spectrum(receiver.time, receiver.ground_force_per_length, 1.0, "N/m")
     table = np.genfromtxt(out / "ground_force_spectrum.csv", delimiter=",", names=True)
     assert np.allclose(table["level_dB_re_1_N_m"], spectrum.level_dB, atol=1e-6)
-    assert summary["ground_force_spectrum"]["level_dB_re_1_N_m"] == pytest.approx(list(spectrum.level_dB))
+    assert summary["ground_force_spectrum"]["level_dB_re_1_N_m"] == pytest.approx(list(spectrum.level_dB), rel=1e-5)
     loss = np.genfromtxt(out / "insertion_loss.csv", delimiter=",", names=True)
     assert summary["insertion_loss"]["insertion_loss_total_force_dB"] == pytest.approx(
-        list(loss["insertion_loss_total_force_dB"]), abs=1e-6)
+        list(loss["insertion_loss_total_force_dB"]), rel=1e-5, abs=1e-6)
 
 
 def test_the_whole_force_insertion_loss_below_the_slab_resonance_is_the_mass_spring_transmissibility(slow_slab_run):
