@@ -10,6 +10,7 @@ import platform
 import shlex
 import sys
 from datetime import datetime, timezone
+from functools import lru_cache
 from importlib import metadata
 from pathlib import Path
 from typing import Any
@@ -24,6 +25,12 @@ PACKAGES = ("railexu", "exudyn", "numpy", "scipy", "matplotlib", "h5py")
 
 def versions() -> dict[str, str]:
     """Python's version and each of :data:`PACKAGES`' (``"not installed"`` when missing)."""
+    return dict(_versions())
+
+
+@lru_cache(maxsize=1)
+def _versions() -> dict[str, str]:
+    # read once a process (some 6 ms a distribution): the installed versions do not change under it
     out = {"python": platform.python_version()}
     for name in PACKAGES:
         try:

@@ -132,14 +132,17 @@ def anti_alias_filter(ratio: int, attenuation_dB: float = defaults["output.stopb
     # frequencies in units of the input Nyquist frequency (f_in/2): f_out/2 = 1/q
     width = (STOP_BAND - PASS_BAND) * 2.0 / ratio
     cutoff = 0.5 * (PASS_BAND + STOP_BAND) * 2.0 / ratio
-    stop = np.linspace(STOP_BAND * 2.0 / ratio, 1.0, 16384) * np.pi
     # Kaiser's formulas are approximate (79.3 dB for 80 dB asked at q = 5): raise the design
-    # attenuation until the response, checked on 16384 stop band frequencies, meets the spec
+    # attenuation until the response meets the spec, checked on the 2^16 + 1 frequencies of a
+    # zero-padded FFT (a grid step of pi/65536 rad per sample: some 20 points per stop-band lobe
+    # at q = 100, and a few ms a design where a cosine sum on 16384 points took up to seconds)
+    grid = 1 << 17
+    stop = np.arange(grid // 2 + 1) * (2.0 * np.pi / grid) >= STOP_BAND * 2.0 / ratio * np.pi
     for margin_dB in np.arange(0.0, 20.0, 0.5):
         taps, beta = kaiser_order(attenuation_dB + margin_dB, width)
         taps += 1 - taps % 2  # odd: a whole-sample delay, so it centres on a sample exactly
         h = windowed_sinc(taps, cutoff, beta)
-        if np.max(symmetric_fir_gain(h, stop)) <= 10.0 ** (-(attenuation_dB + 0.1) / 20.0):
+        if np.max(np.abs(np.fft.rfft(h, grid))[stop]) <= 10.0 ** (-(attenuation_dB + 0.1) / 20.0):
             return h
     raise ValueError(f"no Kaiser FIR met {attenuation_dB} dB for a decimation by {ratio}")
 
