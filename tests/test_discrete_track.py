@@ -283,11 +283,16 @@ def test_a_perfect_wheel_rolling_feels_the_sleeper_passing_frequency_and_its_har
 # ---------------------------------------------------------------------------------------------
 # the predicted contacts (loads set once per step) against the implicit ones
 
-def test_predicted_contacts_give_the_implicit_contact_forces_at_1e_5_s_through_loss_of_contact():
-    track = ballasted(sleepers=50)
-    # a 100 um, 0.1 m wave on the rail at 27.8 m/s (278 Hz, above the P2 resonance): the wheels
-    # leave the rail every period; 15 ms at 1e-5 s
-    amplitude, wavelength, speed = 100e-6, 0.1, 27.8
+@pytest.mark.parametrize("beam, amplitude", [("euler", 100e-6), ("timoshenko", 200e-6)])
+def test_predicted_contacts_give_the_implicit_contact_forces_at_1e_5_s_through_loss_of_contact(beam, amplitude):
+    # the Timoshenko rail (UIC60-like kappa G A and rho I, 12 elements a span: Phi = 124) also checks
+    # that the predicted loads use the element's own deflection shapes, as the implicit hub does
+    # (it is softer under the wheel: twice the wave for the wheels to leave it)
+    track = ballasted(sleepers=50) if beam == "euler" else ballasted(
+        sleepers=50, beam="timoshenko", rail_shear_stiffness=2.49e8, rail_rotary_inertia=0.24, elements_per_span=12)
+    # a 0.1 m wave on the rail at 27.8 m/s (278 Hz, above the P2 resonance): the wheels leave the
+    # rail every period; 15 ms at 1e-5 s
+    wavelength, speed = 0.1, 27.8
 
     def wavy(u, t):
         eps = esym.Real(amplitude) * esym.sin(esym.Real(2 * math.pi * speed / wavelength) * t)

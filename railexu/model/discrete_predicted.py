@@ -9,8 +9,8 @@ about 0.35 ms per call for 1000 coordinates whatever the function does (measured
 
 :class:`PredictedContactHub` applies the same contact forces as ``LoadCoordinate`` items instead:
 per wheel one load on the wheel's coordinate (+F) and four on the DOFs of the beam element under
-it (-F N_k(x_i(t)), the element's Hermite shape functions): symbolic load user functions, evaluated
-in C++, of the time and of two ``exudyn.symbolic`` variables per wheel, the approach u that the
+it (-F N_k(x_i(t)), the element's deflection shape functions: Hermite cubics, or the Timoshenko
+element's): symbolic load user functions, evaluated in C++, of the time and of two ``exudyn.symbolic`` variables per wheel, the approach u that the
 pre-step function sets every step (F = law(u, t), the symbolic contact law itself) and the element
 index it sets when the wheel enters the next element (whose markers the four rail loads then move
 to). Once per step,
@@ -39,6 +39,7 @@ from exudyn.itemInterface import LoadCoordinate, MarkerNodeCoordinate
 
 from railexu.model.discrete_contact import ContactHub
 from railexu.model.discrete_rail import RailLayout, RailMesh
+from railexu.model.rail_elements import deflection_shapes
 
 esym = exu.symbolic
 
@@ -51,19 +52,29 @@ def _wheel_load(law, approach):
     return user
 
 
-def _rail_load(law, approach, element, k: int, wheel: dict, h: float):
+def _rail_load(law, approach, element, k: int, wheel: dict, h: float, phi: float = 0.0):
     """Load user function of DOF k (w0, theta0, w1, theta1) of the element under the wheel:
-    ``-F(u, t) N_k(xi)``, xi = (x0 + V t) / h - element, evaluated in C++ at the load's time."""
+    ``-F(u, t) N_k(xi)``, xi = (x0 + V t) / h - element, evaluated in C++ at the load's time; N_k
+    the element's deflection shapes (Hermite cubics for an Euler rail, ``phi = 0``; the Timoshenko
+    element's of :func:`railexu.model.rail_elements.deflection_shapes` for its shear parameter)."""
     x0, speed = float(wheel["position"]), float(wheel["speed"])
 
     def user(mbs, t, load):
         xi = (esym.Real(x0) + esym.Real(speed) * t) * esym.Real(1.0 / h) - element
         x2 = xi * xi
         x3 = x2 * xi
-        shape = [esym.Real(1.0) - esym.Real(3.0) * x2 + esym.Real(2.0) * x3,
-                 esym.Real(h) * (xi - esym.Real(2.0) * x2 + x3),
-                 esym.Real(3.0) * x2 - esym.Real(2.0) * x3,
-                 esym.Real(h) * (x3 - x2)][k]
+        if phi == 0.0:
+            shape = [esym.Real(1.0) - esym.Real(3.0) * x2 + esym.Real(2.0) * x3,
+                     esym.Real(h) * (xi - esym.Real(2.0) * x2 + x3),
+                     esym.Real(3.0) * x2 - esym.Real(2.0) * x3,
+                     esym.Real(h) * (x3 - x2)][k]
+        else:
+            p, half, scale = esym.Real(phi), esym.Real(0.5 * phi), esym.Real(1.0 / (1.0 + phi))
+            two, three = esym.Real(2.0), esym.Real(3.0)
+            shape = [(two * x3 - three * x2 - p * xi + esym.Real(1.0 + phi)) * scale,
+                     esym.Real(h) * (x3 - esym.Real(2.0 + 0.5 * phi) * x2 + esym.Real(1.0 + 0.5 * phi) * xi) * scale,
+                     (p * xi + three * x2 - two * x3) * scale,
+                     esym.Real(h) * (x3 - esym.Real(1.0 - 0.5 * phi) * x2 - half * xi) * scale][k]
         return -law(approach, t) * shape
     return user
 
@@ -110,7 +121,7 @@ class PredictedContactHub(ContactHub):
         for k, marker in enumerate([wheel["marker"]] + [self.markers[2 * e + j] for j in range(4)]):
             load = mbs.AddLoad(LoadCoordinate(markerNumber=marker, load=0.0))
             user = _wheel_load(law, approach_var) if k == 0 else _rail_load(law, approach_var, element_var, k - 1,
-                                                                              wheel, h)
+                                                                              wheel, h, self.mesh.shear_parameter)
             function = CreateSymbolicUserFunction(mbs, user, "loadUserFunction", load)
             mbs.SetLoadParameter(load, "loadUserFunction", function)
             items.append(load)
@@ -169,6 +180,7 @@ class PredictedContactHub(ContactHub):
             v = mbs.systemData.GetODE2Coordinates_t()
         a = mbs.systemData.GetODE2Coordinates_tt()
         h, last, half = self.mesh.element_length, self.mesh.elements - 1, 0.5 * dt * dt
+        phi = self.mesh.shear_parameter  # 0: Euler (Hermite cubics); the Timoshenko element's shapes
         for (x0, speed, yc, _law, x_min, x_max, label), state in zip(self._fast, self.loads):
             x = x0 + speed * t
             if x < x_min - 1e-9 or x > x_max + 1e-9:
@@ -179,7 +191,8 @@ class PredictedContactHub(ContactHub):
             xi = s - e
             x2 = xi * xi
             x3 = x2 * xi
-            shape = (1.0 - 3.0 * x2 + 2.0 * x3, h * (xi - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3, h * (x3 - x2))
+            shape = (deflection_shapes(xi, h, phi) if phi else
+                     (1.0 - 3.0 * x2 + 2.0 * x3, h * (xi - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3, h * (x3 - x2)))
             if e != state["element"]:
                 for j, load in enumerate(state["items"][1:]):
                     mbs.SetLoadParameter(load, "markerNumber", self.markers[2 * e + j])
