@@ -27,7 +27,7 @@ from typing import ClassVar
 import numpy as np
 
 from railexu.errors import ScenarioError
-from railexu.vehicle.parameters import BogieFrame, Carbody, Suspension, Wheelset, _check
+from railexu.vehicle.parameters import BogieFrame, Carbody, Suspension, Wheelset, check_carbody_on_bogies
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -75,18 +75,7 @@ class ArticulatedVehicle:
         """Raise a ScenarioError for a bad value."""
         if isinstance(self.carbodies, bool) or not isinstance(self.carbodies, int) or self.carbodies < 2:
             raise ScenarioError(f"{key} carbodies", self.carbodies, "a whole number >= 2 (carbodies of the set)")
-        self.carbody.check(f"{key} carbody")
-        self.bogie.check(f"{key} bogie")
-        self.wheelset.check(f"{key} wheelset")
-        self.primary.check(f"{key} primary")
-        self.secondary.check(f"{key} secondary")
-        _check(f"{key} axle_spacing", self.axle_spacing, unit="m")
-        _check(f"{key} bogie_spacing", self.bogie_spacing, minimum=self.axle_spacing,
-               unit="m, more than the axle spacing")
-        _check(f"{key} overhang", self.overhang, strict=False, unit="m")
-        if abs(self.carbody.centre_of_mass_offset) >= 0.5 * self.bogie_spacing:
-            raise ScenarioError(f"{key} carbody.centre_of_mass_offset", self.carbody.centre_of_mass_offset,
-                                f"a number of magnitude < half the bogie spacing, {0.5 * self.bogie_spacing:g} (m)")
+        check_carbody_on_bogies(self, key)
 
     @property
     def bogies(self) -> int:

@@ -252,18 +252,7 @@ class FullVehicle:
 
     def check(self, key: str = "[vehicle]") -> None:
         """Raise a ScenarioError for a bad value."""
-        self.carbody.check(f"{key} carbody")
-        self.bogie.check(f"{key} bogie")
-        self.wheelset.check(f"{key} wheelset")
-        self.primary.check(f"{key} primary")
-        self.secondary.check(f"{key} secondary")
-        _check(f"{key} axle_spacing", self.axle_spacing, unit="m")
-        _check(f"{key} bogie_spacing", self.bogie_spacing, minimum=self.axle_spacing,
-               unit="m, more than the axle spacing")
-        _check(f"{key} overhang", self.overhang, strict=False, unit="m")
-        if abs(self.carbody.centre_of_mass_offset) >= 0.5 * self.bogie_spacing:
-            raise ScenarioError(f"{key} carbody.centre_of_mass_offset", self.carbody.centre_of_mass_offset,
-                                f"a number of magnitude < half the bogie spacing, {0.5 * self.bogie_spacing:g} (m)")
+        check_carbody_on_bogies(self, key)
 
 
 #: Any vehicle of :mod:`railexu.vehicle`.
@@ -272,6 +261,25 @@ Vehicle = FixedSprungMassWheel | BogieVehicle | FullVehicle
 _KINDS = {cls.kind: cls for cls in (FixedSprungMassWheel, BogieVehicle, FullVehicle)}
 _PARTS = {"primary": Suspension, "secondary": Suspension, "frame": BogieFrame, "bogie": BogieFrame,
           "carbody": Carbody, "wheelset": Wheelset}
+
+
+def check_carbody_on_bogies(vehicle, key: str) -> None:
+    """Raise a ScenarioError for a bad part or distance of a vehicle whose carbody rests on two
+    bogies (:class:`FullVehicle`, and each carbody of an articulated set): the carbody, bogie frame,
+    wheelset and suspensions, the axle and bogie spacings, the overhang, the centre of mass."""
+    vehicle.carbody.check(f"{key} carbody")
+    vehicle.bogie.check(f"{key} bogie")
+    vehicle.wheelset.check(f"{key} wheelset")
+    vehicle.primary.check(f"{key} primary")
+    vehicle.secondary.check(f"{key} secondary")
+    _check(f"{key} axle_spacing", vehicle.axle_spacing, unit="m")
+    _check(f"{key} bogie_spacing", vehicle.bogie_spacing, minimum=vehicle.axle_spacing,
+           unit="m, more than the axle spacing")
+    _check(f"{key} overhang", vehicle.overhang, strict=False, unit="m")
+    offset = vehicle.carbody.centre_of_mass_offset
+    if abs(offset) >= 0.5 * vehicle.bogie_spacing:
+        raise ScenarioError(f"{key} carbody.centre_of_mass_offset", offset,
+                            f"a number of magnitude < half the bogie spacing, {0.5 * vehicle.bogie_spacing:g} (m)")
 
 
 def _all_kinds() -> dict[str, type]:
