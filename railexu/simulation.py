@@ -329,12 +329,9 @@ def solve(mbs, scenario: Scenario, items: ModelItems) -> Result:
         reason = "the solver reported failure"
     wall = _time.perf_counter() - start
     if ok:
-        time = mbs.GetSensorStoredData(items.wheels[0].sensors["wheel_displacement"])[:, 0]
-        # a long run's accumulated time ends a hair before endTime, and Exudyn records the end once
-        # more (815,617 steps of 1e-5 s: a last sample 1.4e-10 s after the one before): keep one
-        keep = np.concatenate([[True], np.diff(time) > 0.5 * solver.step])
-        time = time[keep]
-        wheels = [_history(mbs, w, scenario, time, keep) for w in items.wheels]
+        stored = _StoredSensors(mbs, solver.step, items.wheels[0].sensors["wheel_displacement"])
+        time = stored.time
+        wheels = [_history(stored, w, scenario, time) for w in items.wheels]
         ok = all(np.all(np.isfinite(value)) for w in wheels for value in vars(w).values()
                  if isinstance(value, (np.ndarray, float)))
         reason = "the solution is not finite"
@@ -343,21 +340,56 @@ def solve(mbs, scenario: Scenario, items: ModelItems) -> Result:
             f"the {items.contact_model} run diverged at time step {solver.step:g} s ({reason}); "
             f"likely cause: a step too large for the contact stiffness (try a smaller [solver] step) "
             f"or an irregularity far deeper than the static deflection")
-    bodies, units = _bodies(mbs, items, keep)
+    bodies, units = _bodies(stored, items)
     return Result(scenario=scenario, contact_model=items.contact_model, time=time, wheels=wheels,
                   statics=items.wheels[0].statics, track=items.track,
                   profiles=[w.profile for w in items.wheels], wall_time=wall, bodies=bodies, body_units=units,
-                  track_receiver=_track_receiver(mbs, scenario, items, time, keep))
+                  track_receiver=_track_receiver(stored, scenario, items, time))
 
 
-def _track_receiver(mbs, scenario: Scenario, items, time: np.ndarray, keep: np.ndarray) -> TrackReceiver | None:
+class _StoredSensors:
+    """The sensors' stored data, each read from Exudyn once (every ``GetSensorStoredData`` copies
+    the whole record: a coach's node sensor is 815,617 x 20 numbers, read for each of its wheels and
+    bodies it cost a second a coach), the rows of the run's samples only.
+
+    A long run's accumulated time ends a hair before endTime, and Exudyn records the end once more
+    (815,617 steps of 1e-5 s: a last sample 1.4e-10 s after the one before): that one is dropped.
+    """
+
+    def __init__(self, mbs, step: float, time_sensor: int):
+        self._mbs = mbs
+        self._data: dict[int, np.ndarray] = {}
+        time = mbs.GetSensorStoredData(time_sensor)[:, 0]
+        keep = np.concatenate([[True], np.diff(time) > 0.5 * step])
+        # a slice where it can be one (the usual case: all rows, or all but the repeated last), so
+        # that a column is a view, not a gathered copy
+        if keep.all():
+            self._rows = slice(None)
+        elif keep[:-1].all():
+            self._rows = slice(0, len(keep) - 1)
+        else:
+            self._rows = keep
+        self.time = np.ascontiguousarray(time[self._rows])
+
+    def data(self, sensor: int) -> np.ndarray:
+        """The stored rows of ``sensor`` (column 0 the time)."""
+        if sensor not in self._data:
+            self._data[sensor] = self._mbs.GetSensorStoredData(sensor)[self._rows]
+        return self._data[sensor]
+
+    def column(self, sensor: int, column: int) -> np.ndarray:
+        """One column of :meth:`data`, a contiguous copy."""
+        return np.ascontiguousarray(self.data(sensor)[:, column])
+
+
+def _track_receiver(stored: _StoredSensors, scenario: Scenario, items, time: np.ndarray) -> TrackReceiver | None:
     """The discrete track's receiver sensors (None on other tracks or without a [receiver])."""
     rail = getattr(items, "rail", None)
     if rail is None or scenario.receiver is None:
         return None
 
     def column(name: str) -> np.ndarray:
-        return mbs.GetSensorStoredData(rail.sensors[name])[keep, 1]
+        return stored.column(rail.sensors[name], 1)
 
     track = items.track
     rest = items.receiver_rest
@@ -412,9 +444,9 @@ def _interrupt_inside(exc: BaseException) -> KeyboardInterrupt | None:
     return None
 
 
-def _history(mbs, wheel, scenario: Scenario, time: np.ndarray, keep: np.ndarray) -> WheelHistory:
+def _history(stored: _StoredSensors, wheel, scenario: Scenario, time: np.ndarray) -> WheelHistory:
     def column(name: str) -> np.ndarray:
-        return mbs.GetSensorStoredData(wheel.sensors[name])[keep, wheel.columns[name]]
+        return stored.column(wheel.sensors[name], wheel.columns[name])
 
     statics = wheel.statics
     rolled = wheel.rolled_start + scenario.speed * time
@@ -441,7 +473,7 @@ def _history(mbs, wheel, scenario: Scenario, time: np.ndarray, keep: np.ndarray)
     )
 
 
-def _bodies(mbs, items: ModelItems, keep: np.ndarray) -> tuple[dict[str, np.ndarray], dict[str, str]]:
+def _bodies(stored: _StoredSensors, items: ModelItems) -> tuple[dict[str, np.ndarray], dict[str, str]]:
     """Every vehicle body sensor's history, keyed ``"vehicle i <quantity>"`` (e.g. ``"vehicle 1
     carbody bounce"``), and the unit of each; bounce and pitch from the static equilibrium (the
     run starts there: its first sample, t = 0, is the static value)."""
@@ -449,7 +481,7 @@ def _bodies(mbs, items: ModelItems, keep: np.ndarray) -> tuple[dict[str, np.ndar
     for vehicle in items.vehicles:
         for name, sensor in vehicle.sensors.items():
             key = f"vehicle {vehicle.index + 1} {name}"
-            history = sensor.values(mbs.GetSensorStoredData(sensor.sensor)[keep])
+            history = np.ascontiguousarray(sensor.values(stored.data(sensor.sensor)))
             histories[key] = history - history[0] if sensor.unit in ("m", "rad") else history
             units[key] = sensor.unit
     return histories, units

@@ -18,6 +18,14 @@ at the same time. :func:`run_vehicles_apart` does both:
 processors this process may use when the run is long enough to be worth a process (at least
 :data:`PARALLEL_MIN_VEHICLE_STEPS` vehicle-steps), else 1; it never exceeds the vehicles.
 
+A worker hands its vehicle's Result back through a file in shared memory (``/dev/shm`` where
+there is one), not through the pool's pipe: the result is pickled with its arrays out of band
+(pickle protocol 5), the arrays written to the file, and the master maps the file copy-on-write,
+so that its arrays are the file's pages, never copied (a coach's passage is 340 MB of histories:
+through the pipe that was a pickle, a pipe transfer and an unpickle, on the cores the other
+workers were solving on). The file is unlinked as soon as it is mapped; the folder, railexu's own,
+is removed when the pool is done, also on an interrupt.
+
 Interrupts (:mod:`railexu.interrupts`): the master installs railexu's handlers before it forks,
 so the workers inherit them. Ctrl-C reaches the whole process group: the workers ignore it and
 the master, waiting for them, raises :class:`~railexu.interrupts.Interrupted` at once; SIGTERM
@@ -27,9 +35,12 @@ once) and the command line prints its one line, exit status 130 or 143. Nothing 
 """
 from __future__ import annotations
 
+import mmap
 import multiprocessing
 import os
 import pickle
+import shutil
+import tempfile
 from typing import Any
 
 import exudyn as exu
@@ -47,6 +58,9 @@ JOBS_VARIABLE = "RAILEXU_JOBS"
 PARALLEL_MIN_VEHICLE_STEPS = 200_000
 #: ``"condensed"`` or ``"items"``: how a ``[train]``'s vehicles are built (see the module docstring).
 SYSTEM_VARIABLE = "RAILEXU_TRAIN_SYSTEM"
+
+#: The name start of the folder the workers hand their results back through (see the module docstring).
+SHARED_PREFIX = "railexu-vehicles-"
 
 _task: dict[str, Any] = {}  # what the forked workers inherit: the run's scenario, track, profiles
 
@@ -136,28 +150,74 @@ def run_vehicles_apart(scenario: Scenario, contact_model: str, track: TwoDofTrac
                   body_units={k: v for part in parts for k, v in part.body_units.items()})
 
 
+def shared_root() -> str:
+    """Where the workers' result files go: ``/dev/shm`` (memory) where there is one, else the
+    temporary folder of :mod:`tempfile`."""
+    return "/dev/shm" if os.path.isdir("/dev/shm") else tempfile.gettempdir()
+
+
 def _solve_in_pool(count: int, jobs: int) -> list:
     """Every vehicle's Result, solved by ``jobs`` forked worker processes, in train order."""
     context = multiprocessing.get_context("fork")
-    with interrupts.handled():  # installed before the fork: the workers inherit railexu's handlers
-        pool = context.Pool(jobs)
-        try:
-            # one vehicle per task, handed out in order as workers free up (vehicles differ in size)
-            parts = pool.map(_solve_vehicle_in_worker, range(count), chunksize=1)
-            pool.close()
-        except BaseException:
-            pool.terminate()  # SIGTERM to every worker: a solver stops after its step, idle ones leave
-            raise
-        finally:
-            pool.join()
+    folder = tempfile.mkdtemp(prefix=SHARED_PREFIX, dir=shared_root())
+    _task["folder"] = folder
+    try:
+        with interrupts.handled():  # installed before the fork: the workers inherit railexu's handlers
+            pool = context.Pool(jobs)
+            try:
+                # one vehicle per task, handed out in order as workers free up (vehicles differ in size)
+                parts = [_from_shared(*part) for part in
+                         pool.imap(_solve_vehicle_in_worker, range(count), chunksize=1)]
+                pool.close()
+            except BaseException:
+                pool.terminate()  # SIGTERM to every worker: a solver stops after its step, idle ones leave
+                raise
+            finally:
+                pool.join()
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
     return parts
 
 
-def _solve_vehicle_in_worker(index: int):
-    """:func:`_solve_vehicle` in a pool's worker: a SIGTERM (the master terminating the pool) makes
-    it leave quietly once its solver has stopped."""
+#: Byte alignment of each array in a worker's shared file (a cache line: aligned numpy arrays).
+_ALIGN = 64
+
+
+def _to_shared(result, path: str) -> tuple[bytes, str, list[tuple[int, int]]]:
+    """Pickle ``result`` with its contiguous arrays out of band, the arrays written to ``path``;
+    what :func:`_from_shared` rebuilds it from: (pickle, path, [(offset, bytes)] per array)."""
+    buffers: list[pickle.PickleBuffer] = []
+    data = pickle.dumps(result, protocol=5, buffer_callback=buffers.append)
+    spans = []
+    with open(path, "wb") as f:
+        for buffer in buffers:
+            raw = buffer.raw()
+            offset = -(-f.tell() // _ALIGN) * _ALIGN
+            f.seek(offset)
+            f.write(raw)
+            spans.append((offset, raw.nbytes))
+    return data, path, spans
+
+
+def _from_shared(data: bytes, path: str, spans: list[tuple[int, int]]):
+    """The object :func:`_to_shared` wrote: its arrays are the file's pages, mapped copy-on-write
+    (writable; a page is copied only if written); the file is unlinked once mapped."""
     try:
-        return _solve_vehicle(index)
+        with open(path, "rb") as f:
+            size = os.fstat(f.fileno()).st_size
+            mapped = mmap.mmap(f.fileno(), size, access=mmap.ACCESS_COPY) if size else bytearray()
+    finally:
+        os.unlink(path)
+    view = memoryview(mapped)
+    return pickle.loads(data, buffers=[view[offset:offset + nbytes] for offset, nbytes in spans])
+
+
+def _solve_vehicle_in_worker(index: int):
+    """:func:`_solve_vehicle` in a pool's worker, its Result handed back through a shared file
+    (:func:`_to_shared`): a SIGTERM (the master terminating the pool) makes it leave quietly once
+    its solver has stopped."""
+    try:
+        return _to_shared(_solve_vehicle(index), os.path.join(_task["folder"], f"vehicle{index + 1}.bin"))
     except interrupts.Interrupted as exc:
         raise SystemExit(exc.exit_status) from None
     except Exception as exc:
@@ -191,5 +251,5 @@ def _solve_vehicle(index: int):
     return solve(mbs, scenario, items)
 
 
-__all__ = ["JOBS_VARIABLE", "PARALLEL_MIN_VEHICLE_STEPS", "SYSTEM_VARIABLE", "jobs_for", "run_vehicles_apart",
-           "train_system"]
+__all__ = ["JOBS_VARIABLE", "PARALLEL_MIN_VEHICLE_STEPS", "SHARED_PREFIX", "SYSTEM_VARIABLE", "jobs_for",
+           "run_vehicles_apart", "shared_root", "train_system"]

@@ -10,6 +10,7 @@ import pytest
 
 from railexu.defaults import harmonic_scenario_path
 from tests.conftest import toml_text
+from tests.test_train_condensed import shared_folders
 from tests.test_safety_interrupts import (EXIT, assert_no_process_left, imported, railexu_command, railexu_lines,
                                           start, stop, temporaries, wait_for)
 
@@ -32,6 +33,7 @@ def test_a_signal_while_two_processes_solve_a_train_stops_it_with_one_line_and_n
                                                                                          group):
     # Ctrl-C reaches the whole process group (master and workers), a kill only the master
     path = two_coach_scenario(tmp_path, 4.0)  # 4e5 steps a coach: far longer than the wait below
+    shared = shared_folders()
     process = start(railexu_command("run", str(path), "--out", "results"), tmp_path, env={"RAILEXU_JOBS": "2"})
     wait_for(lambda: imported(tmp_path), process)
     time.sleep(3.0)  # the profiles, the condensed systems, the fork: well into the solvers
@@ -41,4 +43,5 @@ def test_a_signal_while_two_processes_solve_a_train_stops_it_with_one_line_and_n
     assert railexu_lines(tmp_path) == ["railexu: interrupted"]
     assert "diverged" not in (tmp_path / "stderr.txt").read_text()
     assert not (tmp_path / "results").exists() and temporaries(tmp_path) == []
+    assert shared_folders() == shared  # the workers' shared result files are gone too
     assert_no_process_left(process)

@@ -4,6 +4,7 @@ the item model and as a serial run."""
 from __future__ import annotations
 
 import copy
+import os
 
 import exudyn as exu
 import numpy as np
@@ -15,7 +16,8 @@ from railexu.model.train import add_train_on_two_dof_tracks
 from railexu.scenario import parse_scenario, train_of
 from railexu.simulation import resolve_track, simulate, solve, wheel_profiles
 from railexu.vehicle import first_axle_positions
-from railexu.vehicles_apart import JOBS_VARIABLE, PARALLEL_MIN_VEHICLE_STEPS, jobs_for, run_vehicles_apart
+from railexu.vehicles_apart import (JOBS_VARIABLE, PARALLEL_MIN_VEHICLE_STEPS, SHARED_PREFIX, jobs_for,
+                                    run_vehicles_apart, shared_root)
 
 ROUGH = {"kind": "random", "spectrum": "cnossos_wheel_cast_iron", "seed": 1}
 FLAT = {"kind": "flat", "shape": "rounded", "depth": 0.9e-3, "length": 0.08, "start": 0.2}
@@ -117,6 +119,43 @@ def test_a_train_in_two_processes_equals_the_serial_run_bit_for_bit(default_data
     assert serial.bodies.keys() == parallel.bodies.keys()
     for name, history in serial.bodies.items():
         np.testing.assert_array_equal(parallel.bodies[name], history, err_msg=name)
+
+
+def shared_folders() -> set[str]:
+    """The workers' shared result folders there are now."""
+    return {name for name in os.listdir(shared_root()) if name.startswith(SHARED_PREFIX)}
+
+
+def test_the_workers_hand_back_writable_arrays_and_leave_no_shared_file(default_data):
+    # the results come back through files in shared memory, mapped copy-on-write: the arrays
+    # must behave as the serial run's (writable, own memory as far as the caller can tell) and
+    # the folder must be gone once the run is done
+    scenario = train_scenario(default_data, vehicles=("manchester_coach", "manchester_coach"), duration=0.01,
+                              rough=False)
+    before = shared_folders()
+    parallel = simulate(scenario, jobs=2)
+    assert shared_folders() == before
+    force = parallel.wheels[5].contact_force
+    assert force.flags.writeable and force.flags.aligned
+    original = force.copy()
+    force += 1.0  # a write touches this copy only (copy-on-write pages)
+    np.testing.assert_array_equal(force, original + 1.0)
+
+
+def test_a_result_passes_through_a_shared_file_unchanged(tmp_path):
+    # the hand-back of :mod:`railexu.vehicles_apart` on its own: arrays of any size and dtype,
+    # nested in dataclasses and dicts, come back equal; the file is unlinked once mapped
+    from railexu.vehicles_apart import _from_shared, _to_shared
+
+    value = {"a": np.arange(10.0), "b": [np.ones((3, 4), dtype=np.float32), np.array([], dtype=float)],
+             "c": np.arange(7, dtype=np.int64)[::2], "label": "vehicle 1 axle 1"}
+    back = _from_shared(*_to_shared(value, str(tmp_path / "part.bin")))
+    assert list(tmp_path.iterdir()) == []
+    np.testing.assert_array_equal(back["a"], value["a"])
+    np.testing.assert_array_equal(back["b"][0], value["b"][0])
+    assert back["b"][0].dtype == np.float32 and back["b"][1].size == 0
+    np.testing.assert_array_equal(back["c"], value["c"])  # a strided view travels in the pickle
+    assert back["label"] == value["label"]
 
 
 def test_the_items_system_is_still_there_for_a_train(default_data):

@@ -152,8 +152,13 @@ def add_condensed_train(mbs, *, vehicles: Sequence[Any], first_axle_positions: S
     """
     scratch_container = exu.SystemContainer()
     scratch = scratch_container.AddSystem()
+    # the scratch system's contacts are switched off before anything is computed from it: each gets
+    # a smooth placeholder profile instead of its own (whose symbolic tree takes 0.2 s to build for a
+    # passage's 10,000 samples); the caller's system gets the real ones below
+    smooth = ProfileSignal(position=np.array([0.0, 1.0]), radius_reduction=np.zeros(2), period=None)
     built = add_train_on_two_dof_tracks(
-        scratch, vehicles=vehicles, first_axle_positions=first_axle_positions, track=track, profiles=profiles,
+        scratch, vehicles=vehicles, first_axle_positions=first_axle_positions, track=track,
+        profiles=[smooth] * len(profiles),
         contact_model=contact_model, hertz_constant=hertz_constant, speed=speed, gravity=gravity, support=support,
         slab=slab, first_vehicle_index=first_vehicle_index, wheel_radius=wheel_radius)
     for wheel in built.wheels:
@@ -181,7 +186,7 @@ def add_condensed_train(mbs, *, vehicles: Sequence[Any], first_axle_positions: S
 
     items = ModelItems(ground_node=ground_node, ground_marker=ground_marker, vehicles=[], wheels=[],
                        contact_model=contact_model, track=track)
-    for old in built.wheels:
+    for old, profile in zip(built.wheels, profiles, strict=True):
         wheel_index = local(old.wheel.node, old.wheel.coordinate)
         rail_index, sleeper_index = local(old.track.rail_node, 0), local(old.track.sleeper_node, 0)
         wheel_marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=wheel_index))
@@ -191,7 +196,7 @@ def add_condensed_train(mbs, *, vehicles: Sequence[Any], first_axle_positions: S
         statics = old.statics
         law = contact_force_law(contact_model, hertz_constant=hertz_constant, static_force=statics.contact_force,
                                 static_deflection=statics.deflection, linear_stiffness=statics.linear_stiffness,
-                                profile=old.profile, speed=speed, wheel_radius=wheel_radius,
+                                profile=profile, speed=speed, wheel_radius=wheel_radius,
                                 rolled_start=old.rolled_start)
         point = MarkerContactPoint(rail_marker=rail_marker, static_rail_displacement=statics.rail)
         contact, user_function = point.add_connector(mbs, wheel, law)
@@ -211,7 +216,7 @@ def add_condensed_train(mbs, *, vehicles: Sequence[Any], first_axle_positions: S
                                  sleeper_marker=sleeper_marker, sleeper_mass=obj, pad=obj, support=obj, loads=[],
                                  static_rail_displacement=statics.rail)
         items.wheels.append(WheelModel(wheel=wheel, track=track_items, contact=contact, sensors=sensors,
-                                       columns=columns, statics=statics, profile=old.profile,
+                                       columns=columns, statics=statics, profile=profile,
                                        rolled_start=old.rolled_start, position_start=old.position_start,
                                        force_from_deflection=force_from_deflection))
     for old in built.vehicles:
