@@ -5,6 +5,7 @@
 """
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -40,6 +41,9 @@ class RunOutcome:
     insertion_loss : dict or None
         Floating slab track: its one-third-octave insertion loss against the ballasted track of the
         same rail (:func:`slab_insertion_loss`).
+    stage_seconds : dict of str to float
+        Wall time of each stage of :func:`run_scenario`, s: ``"track fit"``, ``"solver"`` (the
+        profiles, the build and the solve of every model), ``"receiver convolution"``, ``"analysis"``.
     """
 
     scenario: Scenario
@@ -51,6 +55,7 @@ class RunOutcome:
     analysis: dict[str, Any] = field(default_factory=dict)
     ground_spectra: dict[str, Any] = field(default_factory=dict)
     insertion_loss: dict[str, Any] | None = None
+    stage_seconds: dict[str, float] = field(default_factory=dict)
 
     def metrics(self, model: str) -> dict[str, Any]:
         """The key numbers of one contact model: the run's, the receiver's, the validity warning."""
@@ -58,15 +63,27 @@ class RunOutcome:
 
 
 def run_scenario(scenario: Scenario) -> RunOutcome:
-    """Fit the track (if continuous), run every contact model, convolve for the receiver."""
+    """Fit the track (if continuous), run every contact model, convolve for the receiver, analyse
+    (the wall time of each stage in :attr:`RunOutcome.stage_seconds`)."""
+    seconds: dict[str, float] = {}
+    clock = time.perf_counter()
+
+    def lap(stage: str) -> None:
+        nonlocal clock
+        now = time.perf_counter()
+        seconds[stage] = now - clock
+        clock = now
+
     fit = None
     if scenario.continuous_track is not None:
         from railexu.track import fit_two_dof
 
         fit = fit_two_dof(scenario.continuous_track)
     track = fit.track if fit is not None else resolve_track(scenario)
+    lap("track fit")
     results = simulate_all(scenario, track=track)
-    outcome = RunOutcome(scenario=scenario, results=results, fit=fit)
+    lap("solver")
+    outcome = RunOutcome(scenario=scenario, results=results, fit=fit, stage_seconds=seconds)
     for model, result in results.items():
         result.extra.update(_force_warning(result))
     if "winkler" in results:
@@ -82,11 +99,13 @@ def run_scenario(scenario: Scenario) -> RunOutcome:
         outcome.kernel = track_kernel(scenario.continuous_track)
         for model, result in results.items():
             outcome.receiver[model] = receiver_response(result, scenario.receiver.position, outcome.kernel)
+    lap("receiver convolution")
     _analyse(outcome)
     if scenario.receiver is not None and scenario.discrete_track is not None:
         _discrete_receiver_metrics(outcome)
     for result in results.values():  # after the analysis: the time in tension of the settled run
         result.extra.update(_validity(result))
+    lap("analysis")
     return outcome
 
 

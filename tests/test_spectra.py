@@ -104,3 +104,21 @@ def test_band_analysis_cuts_the_record_to_a_fast_fft_length_and_says_so():
             remainder //= prime
     assert remainder == 1 and 0.994 * time.size < used <= time.size
     assert (spectrum.start_s, spectrum.end_s) == (time[0], time[used - 1])
+
+
+@pytest.mark.parametrize("shape, per_segment", [((3, 50001), 1000), ((40001,), 999), ((2, 3, 1234), 64)])
+def test_the_welch_psd_is_scipys_welch(shape, per_segment):
+    # railexu's own Welch (segments of every channel at once) against scipy.signal.welch with the
+    # same settings; even and odd segment lengths (the Nyquist line), channels in several axes.
+    # 1e-12: the two sum the same numbers in other orders (measured 5e-15)
+    from scipy.signal import welch
+
+    from railexu.post.spectra import welch_density
+
+    x = np.random.default_rng(7).standard_normal(shape) * 3.0 + 100.0  # a large mean: the detrend
+    frequency, psd = welch(x, 1e5, window="hann", nperseg=per_segment, noverlap=per_segment // 2,
+                           detrend="constant", scaling="density")
+    ours_frequency, ours = welch_density(x, 1e5, per_segment, per_segment // 2)
+    np.testing.assert_array_equal(ours_frequency, frequency)
+    assert ours.shape == psd.shape
+    assert np.max(np.abs(ours - psd)) <= 1e-12 * np.max(psd)

@@ -4,8 +4,10 @@ One-third-octave band levels come from :func:`railexu.bands.band_levels` (IEC 61
 bands, periodogram of the whole window); this module picks the bands a record resolves and
 carries the reference and unit with the levels.
 
-Narrow band: :func:`scipy.signal.welch`, one-sided power spectral density (``scaling="density"``,
-u^2/Hz), Hann window, segments of ``defaults["analysis.psd_segment_duration"]`` = 0.1 s (10 Hz
+Narrow band: Welch's method as :func:`scipy.signal.welch` computes it (:func:`welch_density`,
+written here with :mod:`scipy.fft` on the segments of each channel at once: a train's 32 forces of
+815,617 samples took 2 s through scipy.signal's short-time FFT; the tests check it against
+:func:`scipy.signal.welch`), one-sided power spectral density (``scaling="density"``, u^2/Hz), Hann window, segments of ``defaults["analysis.psd_segment_duration"]`` = 0.1 s (10 Hz
 line spacing; a record shorter than one segment is one segment), 50 % overlap, the mean of each
 segment removed (``detrend="constant"``). With this scaling the integral of the PSD over
 frequency (the sum times the line spacing) equals the Hann-weighted mean square of the segments
@@ -17,7 +19,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import welch
+from numpy.lib.stride_tricks import sliding_window_view
+from scipy import fft as sp_fft
 
 from railexu.bands import band_levels, band_numbers, nominal_centre
 from railexu.defaults import defaults
@@ -206,8 +209,43 @@ def power_spectral_density(time_s: np.ndarray, values: np.ndarray, unit: str,
     n = x.shape[-1]
     per_segment = int(min(n, max(8, round(segment_duration_s / step))))
     overlap = per_segment // 2
-    frequency, psd = welch(x, fs=1.0 / step, window="hann", nperseg=per_segment, noverlap=overlap,
-                           detrend="constant", scaling="density", axis=-1)
+    frequency, psd = welch_density(x, 1.0 / step, per_segment, overlap)
     segments = 1 + (n - per_segment) // (per_segment - overlap)
     return PowerSpectralDensity(frequency_Hz=frequency, psd=psd, unit=unit,
                                 segment_duration_s=per_segment * step, segments=int(segments))
+
+
+def welch_density(values: np.ndarray, sample_rate_Hz: float, per_segment: int,
+                  overlap: int) -> tuple[np.ndarray, np.ndarray]:
+    """One-sided PSD by Welch's method: what ``scipy.signal.welch(values, sample_rate_Hz,
+    window="hann", nperseg=per_segment, noverlap=overlap, detrend="constant", scaling="density")``
+    returns, computed channel by channel on a strided view of the segments.
+
+    Parameters
+    ----------
+    values : ndarray
+        Samples, time along the last axis (any leading channel axes).
+    sample_rate_Hz : float
+        Hz.
+    per_segment, overlap : int
+        Segment length and overlap, samples (``overlap < per_segment <= values.shape[-1]``).
+
+    Returns
+    -------
+    frequency_Hz : ndarray
+        The ``per_segment // 2 + 1`` line frequencies, Hz.
+    psd : ndarray
+        unit^2/Hz, shape ``values.shape[:-1] + (per_segment // 2 + 1,)``.
+    """
+    x = np.asarray(values, dtype=float)
+    window = 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(per_segment) / per_segment)  # periodic Hann
+    scale = 1.0 / (sample_rate_Hz * np.sum(window**2))
+    lines = per_segment // 2 + 1
+    flat = x.reshape(-1, x.shape[-1])
+    psd = np.empty((flat.shape[0], lines))
+    for row, channel in zip(psd, flat):  # one channel at a time: a segment copy of its size only
+        segments = sliding_window_view(channel, per_segment)[::per_segment - overlap]
+        spectrum = sp_fft.rfft((segments - segments.mean(axis=1, keepdims=True)) * window, axis=1, workers=-1)
+        row[:] = np.mean(spectrum.real**2 + spectrum.imag**2, axis=0) * scale
+    psd[:, 1:lines - 1 if per_segment % 2 == 0 else lines] *= 2.0  # one-sided: not DC, not Nyquist
+    return sp_fft.rfftfreq(per_segment, 1.0 / sample_rate_Hz), psd.reshape(x.shape[:-1] + (lines,))
