@@ -287,7 +287,7 @@ def solver_settings(scenario: Scenario) -> "exu.SimulationSettings":
     ss.timeIntegration.endTime = solver.number_of_steps * solver.step
     ss.timeIntegration.verboseMode = 0
     ss.timeIntegration.newton.useModifiedNewton = True
-    ss.timeIntegration.newton.relativeTolerance = defaults["solver.newton_relative_tolerance"]
+    ss.timeIntegration.newton.relativeTolerance = solver.newton_tolerance
     ss.timeIntegration.generalizedAlpha.spectralRadius = solver.spectral_radius
     ss.timeIntegration.reuseConstantMassMatrix = True
     ss.linearSolver.solverType = exu.LinearSolverType.EigenDense  # a handful of DOF: dense is fastest

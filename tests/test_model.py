@@ -80,6 +80,26 @@ def test_runge_kutta_scheme_agrees_with_generalized_alpha(short_data):
     assert np.max(np.abs(ga.contact_force - rk.contact_force)) < 5e-3 * ga.contact_force.max()
 
 
+def test_a_looser_newton_tolerance_changes_the_forces_by_less_than_the_time_step_does(short_data):
+    # [solver] newton_tolerance reaches Exudyn's Newton iteration: a looser one changes the forces
+    # (it is really used), by far less than halving the step does (the 1e-5 s step's own error);
+    # the loosest allowed, 1e-2, still within 1 % of the peak of the default's (measured: 1.1e-5 of
+    # the peak at 1e-4, 3.5e-4 at 1e-2, against 8.8e-4 between the 1e-5 s and 5e-6 s steps)
+    profile = harmonic(80e-6)
+    default = simulate(scenario_from(short_data, profile=profile), "nonlinear").contact_force
+    peak = default.max()
+    loose = simulate(scenario_from(short_data, profile=profile, solver={"newton_tolerance": 1e-4}),
+                     "nonlinear").contact_force
+    half = simulate(scenario_from(short_data, profile=profile, solver={"step": 5e-6, "newton_tolerance": 1e-8}),
+                    "nonlinear").contact_force[::2]
+    newton_error = np.max(np.abs(loose - default))
+    step_error = np.max(np.abs(half[:default.size] - default))
+    assert 0.0 < newton_error < 0.2 * step_error
+    loosest = simulate(scenario_from(short_data, profile=profile, solver={"newton_tolerance": 1e-2}),
+                       "nonlinear").contact_force
+    assert np.max(np.abs(loosest - default)) < 1e-2 * peak
+
+
 def test_a_diverging_run_names_the_step_and_the_likely_cause(short_data):
     scenario = scenario_from(short_data, profile=harmonic(80e-6),
                              solver={"scheme": "runge_kutta", "step": 2e-3, "duration": 0.1})

@@ -284,6 +284,7 @@ def cases(f: dict[str, str]) -> dict[str, tuple]:
         "Solver.gravity": _with(_two_dof, "solver", "gravity", 9.8),
         "Solver.scheme": _with(_two_dof, "solver", "scheme", "runge_kutta"),
         "Solver.spectral_radius": _with(_two_dof, "solver", "spectral_radius", 0.9),
+        "Solver.newton_tolerance": _with(_two_dof, "solver", "newton_tolerance", 1e-4),
         "WheelRow.wheelsets": _with(_two_dof, "bogie", "wheelsets", 2),
         "WheelRow.wheelbase": _with(_two_dof, "bogie", "wheelbase", 2.6),
         "WheelRow.start": _with(_two_dof, "bogie", "start", 1.0),

@@ -8,8 +8,11 @@ cast-iron roughness and a rounded flat (0.9 mm, 80 mm) on vehicle 1 axle 3, each
 velocity by convolution. The default duration covers the passage: from the leading axle 15 m
 before the receiver to the last axle 15 m past it.
 
-Prints the wall time of each stage (2-DOF fit, solver, receiver convolution, exports), the total,
-and the wheel-seconds simulated per second of wall time (wheels x simulated time / wall time).
+Runs what ``railexu run`` runs (:func:`railexu.runner.run_scenario`, then
+:func:`railexu.export.run.write_run` with the default ``[output]``: CSV, 20 kHz, figures) and
+prints the wall time of each stage (2-DOF fit, solver, receiver convolution, analysis, exports),
+the total, and the wheel-seconds simulated per second of wall time (wheels x simulated time /
+wall time).
 Issue 10's target: under 60 s for the whole passage on this 2-core machine, solver and exports
 together. Not a test: a measurement (the machine is shared; run it when it is idle).
 
@@ -24,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import copy
+import os
 import tempfile
 import time
 import tomllib
@@ -75,44 +79,29 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
 
     from railexu.export.run import write_run
-    from railexu.post.receiver import receiver_metrics, receiver_response, receiver_spectrum, track_kernel
-    from railexu.simulation import simulate_all
-    from railexu.track import fit_two_dof
+    from railexu.runner import run_scenario
 
     s = scenario(args.coaches, args.duration, args.step)
+    if args.jobs is not None:
+        os.environ["RAILEXU_JOBS"] = str(args.jobs)
     wheels = s.train.axles
     print(f"{args.coaches} coaches, {wheels} wheels, {s.solver.duration:.2f} s at {s.solver.step:g} s "
           f"({s.solver.number_of_steps:,} steps)", flush=True)
-    clock = {}
     start = time.perf_counter()
-    fit = fit_two_dof(s.continuous_track)
-    clock["2-DOF fit"] = time.perf_counter() - start
-
-    start = time.perf_counter()
-    results = simulate_all(s, track=fit.track, jobs=args.jobs)
-    clock["profiles + build + solver"] = time.perf_counter() - start
-    solver = sum(r.wall_time for r in results.values())
+    outcome = run_scenario(s)  # what `railexu run` does before it writes: fit, solve, receiver, analysis
+    clock = dict(outcome.stage_seconds)
+    clock["run_scenario, not in a stage"] = time.perf_counter() - start - sum(clock.values())
+    solver = sum(r.wall_time for r in outcome.results.values())
     jobs = jobs_for(len(s.train.train.vehicles), s.solver.number_of_steps, args.jobs)
-
-    from railexu.runner import RunOutcome
-
-    start = time.perf_counter()
-    outcome = RunOutcome(scenario=s, results=results, fit=fit)
-    outcome.kernel = track_kernel(s.continuous_track)
-    for model, result in results.items():
-        outcome.receiver[model] = receiver_response(result, s.receiver.position, outcome.kernel)
-        outcome.spectra[model] = receiver_spectrum(outcome.receiver[model], outcome.kernel)
-        result.extra.update(receiver_metrics(outcome.receiver[model]))
-    clock["receiver convolution"] = time.perf_counter() - start
 
     start = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         write_run(outcome, Path(args.out) if args.out else Path(tmp) / "run")
-    clock["exports (CSV, JSON, figures)"] = time.perf_counter() - start
+    clock["exports (write_run: CSV, JSON, figures)"] = time.perf_counter() - start
 
     total = sum(clock.values())
     for name, seconds in clock.items():
-        print(f"  {name:30s} {seconds:8.2f} s  ({seconds / total:5.1%})")
+        print(f"  {name:40s} {seconds:8.2f} s  ({seconds / total:5.1%})")
     steps = s.solver.number_of_steps
     print(f"    of which Exudyn's SolveDynamic {solver:8.2f} s summed over {jobs} process(es) "
           f"({solver / steps / args.coaches * 1e6:.1f} us a step a coach)")
@@ -122,9 +111,8 @@ def main(argv: list[str] | None = None) -> None:
     print(f"  peak force {m['max_contact_force_N'] / 1e3:.1f} kN on {m.get('max_contact_force_wheel')}, "
           f"RMS receiver velocity {m['rms_receiver_velocity_m_s'] * 1e3:.2f} mm/s")
 
-
     if args.reference > 0:
-        references(s, fit.track, outcome.kernel, args.reference)
+        references(s, outcome.fit.track, outcome.kernel, args.reference)
 
 
 def direct_band_sum(band, forces, xi, n_out):

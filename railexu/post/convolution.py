@@ -164,10 +164,17 @@ def _convolve_band(band: CrossImpulseResponse, forces: np.ndarray, xi: np.ndarra
     n_dist = table.shape[0]
     diagonal = None                                   # i = r + c of every G[r, c] of a block
     out = np.zeros((forces.shape[0], n_out))
+    reach = float(np.max(np.abs(band.distances)))
     for w in range(forces.shape[0]):
-        rows, weights = interpolation_stencil(band.distances, x[w], band.interpolation)   # [n_pad, m]
-        amplitudes = weights * (f[w] * dt)[:, None]
-        active = np.flatnonzero(np.any(amplitudes != 0.0, axis=1))
+        # only where the wheel is within the table's length do the weights differ from 0 (beyond
+        # it every weight is 0): the stencil of those samples alone, with a sample to spare each side
+        near = np.flatnonzero(np.abs(x[w]) <= reach)
+        if near.size == 0:
+            continue
+        s0, s1 = max(int(near[0]) - 1, 0), min(int(near[-1]) + 2, x.shape[1])
+        rows, weights = interpolation_stencil(band.distances, x[w, s0:s1], band.interpolation)   # [s1-s0, m]
+        amplitudes = weights * (f[w, s0:s1] * dt)[:, None]
+        active = np.flatnonzero(np.any(amplitudes != 0.0, axis=1)) + s0
         if active.size == 0:
             continue
         # padded sample P reaches the outputs t = P - before + j0 + c, c = 0 .. n_lag-1
@@ -177,7 +184,7 @@ def _convolve_band(band: CrossImpulseResponse, forces: np.ndarray, xi: np.ndarra
             stop = min(start + _BLOCK_ROWS, hi)
             m = stop - start
             size = rows.shape[1]
-            stencil = csr_matrix((amplitudes[start:stop].ravel(), rows[start:stop].ravel(),
+            stencil = csr_matrix((amplitudes[start - s0:stop - s0].ravel(), rows[start - s0:stop - s0].ravel(),
                                   np.arange(0, m * size + 1, size)), shape=(m, n_dist))
             columns = stencil @ table                                # G [m, n_lag]
             if diagonal is None or diagonal.size != columns.size:

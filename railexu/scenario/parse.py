@@ -111,6 +111,8 @@ def _solver(table: Any) -> Solver:
         scheme=t.choice("scheme", ["generalized_alpha", "runge_kutta"], default_of(Solver, "scheme")),
         spectral_radius=t.number("spectral_radius", default_of(Solver, "spectral_radius"), low=0.0,
                                  low_open=False, high=1.0),
+        newton_tolerance=t.number("newton_tolerance", default_of(Solver, "newton_tolerance"), low=0.0,
+                                  high=1e-2),
     )
     if solver.step > solver.duration:
         raise ScenarioError(t.path("step"), solver.step, f"a number <= duration ({solver.duration:g} s)")

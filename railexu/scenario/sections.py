@@ -205,6 +205,12 @@ class Solver:
         ``"generalized_alpha"`` (implicit, default) or ``"runge_kutta"`` (explicit RK4).
     spectral_radius : float
         Generalized-alpha spectral radius rho_inf, 1 (1: no numerical damping).
+    newton_tolerance : float
+        Relative tolerance of the implicit scheme's Newton iteration (the residual reduction it
+        asks within each step), 1. The default 1e-5 keeps the iteration's error on a train's
+        contact forces at 4e-7 of the peak; 1e-4 makes the 8-coach passage's solver 24 % faster
+        at 6e-5 of the peak, still 16 times below the error of the 1e-5 s step itself (9e-4 of
+        the peak against a 5e-6 s step): see the README's solver settings.
     """
 
     duration: float
@@ -212,6 +218,7 @@ class Solver:
     gravity: float = from_defaults("solver.gravity")
     scheme: str = from_defaults("solver.scheme")
     spectral_radius: float = from_defaults("solver.spectral_radius")
+    newton_tolerance: float = from_defaults("solver.newton_relative_tolerance")
 
     @property
     def number_of_steps(self) -> int:
