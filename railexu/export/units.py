@@ -33,7 +33,7 @@ FIELD_UNITS: dict[str, str] = {
     "seed": "1", "min_wavelength": "m", "max_wavelength": "m", "lines_per_band": "1",
     "level_dB": "dB re 1 um",
     # [solver], [bogie], [receiver], [output]
-    "duration": "s", "step": "s", "gravity": "m/s^2", "spectral_radius": "1", "wheelsets": "1",
+    "duration": "s", "step": "s", "gravity": "m/s^2", "spectral_radius": "1", "newton_tolerance": "1", "wheelsets": "1",
     "wheelbase": "m", "position": "m", "sample_rate": "Hz",
     # the 2-DOF fit (railexu.track.fit.TwoDofFit.to_dict)
     "natural_frequencies": "Hz", "modal_masses": "kg", "mode_shapes": "1", "peak_frequencies": "Hz",
