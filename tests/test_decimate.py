@@ -71,3 +71,23 @@ def test_a_rate_that_does_not_divide_the_solver_rate_is_refused():
     with pytest.raises(ScenarioError):
         decimation_ratio(SOLVER_STEP, 200000.0)
     assert decimation_ratio(SOLVER_STEP, 20000.0) == 5
+
+
+@pytest.mark.parametrize("q, samples", [(5, 40001), (5, 300), (50, 100003)])
+def test_the_block_convolution_is_the_direct_convolution_of_the_padded_record(q, samples):
+    # an independent computation: np.convolve in the time domain of the same odd-reflected record,
+    # every q-th sample; over several 16384-sample FFT blocks (40001 samples at q = 5: 3 blocks),
+    # one block (300 samples), and q = 50 (1275 taps); equal to rounding (1e-12 of the largest value,
+    # where a sample off by one block or one position would be off by the signal itself)
+    rng = np.random.default_rng(q + samples)
+    time = np.arange(samples) * SOLVER_STEP
+    x = np.vstack([rng.normal(size=samples).cumsum(), 6e4 + 1e3 * rng.normal(size=samples)])
+    h = anti_alias_filter(q)
+    half = (h.size - 1) // 2
+    expected = []
+    for row in x:
+        padded = np.concatenate([2 * row[0] - row[half:0:-1], row, 2 * row[-1] - row[-2:-half - 2:-1]])
+        expected.append(np.convolve(padded, h, "valid")[::q])
+    time_out, out = decimate(time, x, 1.0 / (SOLVER_STEP * q))
+    np.testing.assert_array_equal(time_out, time[::q])
+    np.testing.assert_allclose(out, np.array(expected), rtol=0, atol=1e-12 * np.max(np.abs(x)))

@@ -106,6 +106,24 @@ def test_csv_histories_are_stored_at_20_kHz_and_follow_the_full_rate_signal(nonl
     assert np.max(np.abs(force[inner] - full.contact_force[::5][inner])) < 5e-3 * dynamic
 
 
+def test_the_view_decimates_only_the_asked_channels_and_subsamples_the_position_exactly(nonlinear_data):
+    from railexu.export.histories import stored_rate, stored_view
+    from railexu.post.decimate import decimate
+
+    s = scenario(nonlinear_data)
+    full = run_scenario(s).results["nonlinear"]
+    rate = stored_rate(full, s.output)
+    view = stored_view(full, rate, ["contact_force", "position"])
+    wheel, source = view.wheels[0], full.wheels[0]
+    # the position is linear in time: every 5th solver sample, bit for bit, no filter
+    np.testing.assert_array_equal(wheel.position, source.position[::5])
+    # the filter would give the same line, to rounding (1e-12 m on ~0.1 m: a shifted sample is 2.8e-4 m)
+    np.testing.assert_allclose(decimate(full.time, source.position, rate.rate_Hz)[1], wheel.position,
+                               rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(wheel.contact_force, decimate(full.time, source.contact_force, rate.rate_Hz)[1])
+    assert wheel.rail_velocity is None and wheel.irregularity is None
+
+
 def test_metrics_come_from_the_full_rate_whatever_the_stored_rate(nonlinear_data, tmp_path):
     summaries = {}
     for rate in ("solver", 2000.0):

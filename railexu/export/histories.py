@@ -73,18 +73,31 @@ def _decimated(time: np.ndarray, arrays: list[np.ndarray], rate: StoredRate) -> 
     return time_out, list(values)
 
 
-def stored_view(result, rate: StoredRate):
+#: Channels that are linear in time (the wheel's position at constant speed): the view keeps every
+#: q-th sample as it is. The anti-alias filter (symmetric, unit gain at 0 Hz, the ends continued by
+#: odd reflection) passes a straight line unchanged, so this is what it would give, to rounding.
+LINEAR_CHANNELS = ("position",)
+
+
+def stored_view(result, rate: StoredRate, channels: list[str] | None = None):
     """``result`` at the stored rate: a copy whose time, wheel histories and body histories are
     filtered and decimated (``result`` itself when q = 1). Its metrics are not to be used: they are
-    the full-rate result's."""
+    the full-rate result's.
+
+    ``channels``: the wheel histories to decimate (names of :data:`WHEEL_ARRAYS`), the others are
+    None in the view (nothing stores or draws them); None: every one. The wheel's position is kept
+    every q-th sample without a filter (:data:`LINEAR_CHANNELS`)."""
     if rate.factor == 1:
         return result
     wheels = []
     time = result.time[::rate.factor]
+    wanted = WHEEL_ARRAYS if channels is None else [n for n in WHEEL_ARRAYS if n in channels]
     for wheel in result.wheels:  # one wheel at a time: bounded memory for a long train
-        names = [n for n in WHEEL_ARRAYS if getattr(wheel, n) is not None]
+        names = [n for n in wanted if getattr(wheel, n) is not None and n not in LINEAR_CHANNELS]
         time, values = _decimated(result.time, [getattr(wheel, n) for n in names], rate)
-        wheels.append(dataclasses.replace(wheel, **dict(zip(names, values))))
+        kept = {n: (getattr(wheel, n)[::rate.factor].copy() if n in wanted and getattr(wheel, n) is not None
+                    else None) for n in WHEEL_ARRAYS if n not in names}
+        wheels.append(dataclasses.replace(wheel, **dict(zip(names, values)), **kept))
     bodies = dict(zip(result.bodies, _decimated(result.time, list(result.bodies.values()), rate)[1]))
     return dataclasses.replace(result, time=time, wheels=wheels, bodies=bodies)
 

@@ -120,7 +120,7 @@ def write_model_folder(outcome, model: str, folder: Path, view=None) -> list[Pat
     csv = outcome.scenario.output.format == "csv"
     draw = outcome.scenario.output.figures
     rate = stored_rate(result, outcome.scenario.output)
-    view = view if view is not None else stored_view(result, rate)
+    view = view if view is not None else stored_view(result, rate, drawn_or_stored(outcome.scenario))
     folder.mkdir(parents=True, exist_ok=True)
     paths = write_csv_histories(view, outcome.scenario, folder) if csv else []
     if result.bodies:
@@ -148,9 +148,17 @@ def write_model_folder(outcome, model: str, folder: Path, view=None) -> list[Pat
 
 
 def stored_views(outcome) -> dict[str, Any]:
-    """Per contact model, the result at the stored rate (:func:`railexu.export.histories.stored_view`)."""
-    return {model: stored_view(result, stored_rate(result, outcome.scenario.output))
+    """Per contact model, the result at the stored rate (:func:`railexu.export.histories.stored_view`):
+    the stored ``[output] channels`` and the contact force (drawn), nothing else."""
+    output, channels = outcome.scenario.output, drawn_or_stored(outcome.scenario)
+    return {model: stored_view(result, stored_rate(result, output), channels)
             for model, result in outcome.results.items()}
+
+
+def drawn_or_stored(scenario) -> list[str]:
+    """The wheel channels a run's files need at the stored rate: the ``[output] channels`` and the
+    contact force (its figures)."""
+    return [*scenario.output.channels_for(scenario.support), "contact_force"]
 
 
 def write_hdf5(outcome, views: dict[str, Any], path: Path) -> Path:

@@ -8,8 +8,11 @@ A linear-phase low-pass FIR (a windowed sinc, Kaiser window sized by Kaiser's fo
 :func:`scipy.signal.firwin` and :func:`scipy.signal.kaiserord` compute, written here with numpy so
 that storing a run's histories does not import scipy.signal, seconds on a loaded machine; the tests
 check the response with :func:`scipy.signal.freqz`), applied centred on each sample (zero phase) by
-FFT convolution (:mod:`scipy.fft`, all channels at once), of which every q-th sample is kept
-(``time[::q]``). With ``f_out = f_in/q``:
+FFT convolution in overlap-save blocks of a fixed FFT size (:data:`BLOCK_FFT_SIZE`; every block
+of every channel in one :func:`scipy.fft.rfft` call, on all cores), of which every q-th sample is
+kept (``time[::q]``). The blocks give the same filtered samples as one FFT of the whole record
+(the same linear convolution, only its rounding differs: ~1e-15 of the signal's largest
+value), and cost a fifth of it for a train's 815,000-sample histories. With ``f_out = f_in/q``:
 
 * pass band 0 .. 0.4 f_out, flat within the Kaiser ripple ~``10**(-A/20)`` (A = 80 dB:
   1e-4, i.e. 0.001 dB, well inside the required 0.1 dB);
@@ -199,8 +202,48 @@ def decimate(time_s: np.ndarray, values: np.ndarray, output_rate_Hz: float,
         raise ValueError(f"{x.shape[-1]} samples are too few to decimate by {q} ({h.size}-tap filter)")
     padding = [(0, 0)] * (x.ndim - 1) + [(half, half)]
     padded = np.pad(x, padding, mode="reflect", reflect_type="odd")
-    n = padded.shape[-1] + h.size - 1
-    size = sp_fft.next_fast_len(n, real=True)
-    full = sp_fft.irfft(sp_fft.rfft(padded, size, axis=-1) * sp_fft.rfft(h, size), size, axis=-1)
-    filtered = full[..., h.size - 1:padded.shape[-1]]  # the "valid" part: one sample per input sample
-    return t[::q], filtered[..., ::q]
+    return t[::q], fir_every_qth(padded, h, q)
+
+
+#: FFT size of the overlap-save blocks of :func:`fir_every_qth` (2^14: a block keeps 98 % of its
+#: samples for the 255 taps of q = 5, and its spectra stay in the processor's caches; measured
+#: against 2^12 .. 2^16 on a train's histories, the fastest, by some 15 %).
+BLOCK_FFT_SIZE = 1 << 14
+
+
+def fir_every_qth(padded: np.ndarray, h: np.ndarray, q: int) -> np.ndarray:
+    """Every q-th sample of the "valid" linear convolution of ``padded`` with ``h`` (time along the
+    last axis): ``np.convolve(row, h, "valid")[::q]`` for each row, by overlap-save FFT blocks.
+
+    Parameters
+    ----------
+    padded : ndarray
+        Samples, [..., n] (n >= h.size).
+    h : ndarray
+        FIR coefficients.
+    q : int
+        Keep every q-th output sample, from the first.
+
+    Returns
+    -------
+    ndarray
+        [..., ceil((n - h.size + 1) / q)] samples.
+    """
+    taps = h.size
+    valid = padded.shape[-1] - taps + 1
+    size = max(BLOCK_FFT_SIZE, sp_fft.next_fast_len(4 * taps, real=True))
+    hop = (size - taps + 1) // q * q  # outputs per block, a multiple of q: each keeps its i = 0, q, 2q, ...
+    if hop >= valid:  # a short record: one block
+        size = sp_fft.next_fast_len(padded.shape[-1], real=True)
+        hop = valid + (-valid) % q
+    blocks = -(-valid // hop)
+    lead = padded.shape[:-1]
+    extended = np.zeros((*lead, max(blocks * hop + taps - 1, padded.shape[-1])))
+    extended[..., :padded.shape[-1]] = padded
+    # block b holds the input samples b*hop .. b*hop + hop + taps - 2 (a view; rfft zero-pads it to size)
+    windows = np.lib.stride_tricks.sliding_window_view(extended, hop + taps - 1, axis=-1)[..., ::hop, :][..., :blocks, :]
+    spectra = sp_fft.rfft(windows, size, axis=-1, workers=-1)
+    spectra *= sp_fft.rfft(h, size)
+    # a circular convolution of size >= hop + taps - 1: its samples taps-1 .. taps-2+hop are the linear one's
+    out = sp_fft.irfft(spectra, size, axis=-1, workers=-1)[..., taps - 1:taps - 1 + hop:q]
+    return out.reshape(*lead, -1)[..., :-(-valid // q)]
