@@ -12,14 +12,128 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 LABELS = {"nonlinear": "nonlinear Hertz", "linear": "linearised Hertz", "winkler": "Winkler bed"}
 
+#: Resolution the figures are saved at, dots per inch.
+DPI = 130
 
-def save_figure(fig, path: Path | list[Path], dpi: int = 130) -> list[Path]:
-    """Save ``fig`` to each path (the format follows the suffix: .png, .pdf vector, ...) and close it."""
+
+def save_figure(fig, path: Path | list[Path], dpi: int = DPI, *, check_layout: bool = False) -> list[Path]:
+    """Save ``fig`` to each path (the format follows the suffix: .png, .pdf vector, ...) and close it.
+
+    ``check_layout``: the figure was laid out with :func:`margins_layout`; after the first save,
+    if any label, tick label or title lies outside the figure or over another panel
+    (:func:`layout_clips`), it is laid out by ``tight_layout`` and saved again."""
     paths = path if isinstance(path, list) else [path]
     for p in paths:
         fig.savefig(p, dpi=dpi)
+    if check_layout and layout_clips(fig):
+        fig.tight_layout()
+        for p in paths:
+            fig.savefig(p, dpi=dpi)
     plt.close(fig)
     return paths
+
+
+def margins_layout(fig, *, left_in: float = 0.8, right_in: float = 0.2, bottom_in: float = 0.5,
+                   top_in: float = 0.3, gap_in: float = 0.4) -> None:
+    """Place a grid of panels by fixed margins, inches (sized for a tick label of some six
+    characters and an axis label at the figures' fonts, a title above each panel): no layout
+    computation; :func:`save_figure` with ``check_layout`` checks that nothing is clipped.
+
+    Parameters
+    ----------
+    fig : Figure
+        A figure whose axes were made by ``plt.subplots`` (a grid).
+    left_in, right_in, bottom_in, top_in : float
+        Margins of the grid, inches.
+    gap_in : float
+        Space between panels, inches (vertically and horizontally).
+    """
+    width, height = fig.get_size_inches()
+    rows, columns = fig.axes[0].get_subplotspec().get_gridspec().get_geometry()
+    panel_height = (height - top_in - bottom_in - (rows - 1) * gap_in) / rows
+    panel_width = (width - left_in - right_in - (columns - 1) * gap_in) / columns
+    fig.subplots_adjust(left=left_in / width, right=1.0 - right_in / width, bottom=bottom_in / height,
+                        top=1.0 - top_in / height, hspace=gap_in / panel_height, wspace=gap_in / panel_width)
+
+
+def layout_clips(fig) -> bool:
+    """Whether any axis label, tick label or title of ``fig`` (as last drawn) lies outside the
+    figure, over another panel, or over another panel's labels."""
+    renderer = fig.canvas.get_renderer()
+    frame = fig.bbox.padded(1.0)
+    owned = []  # (panel index, box)
+    for i, ax in enumerate(fig.axes):
+        for box in (ax.xaxis.get_tightbbox(renderer), ax.yaxis.get_tightbbox(renderer)):
+            if box is not None and box.width > 0:
+                owned.append((i, box))
+        for text in (ax.title, ax._left_title, ax._right_title):
+            if text.get_visible() and text.get_text():
+                owned.append((i, text.get_window_extent(renderer)))
+    suptitle = getattr(fig, "_suptitle", None)
+    if suptitle is not None and suptitle.get_visible() and suptitle.get_text():
+        owned.append((-1, suptitle.get_window_extent(renderer)))
+    for i, box in owned:
+        if not (frame.x0 <= box.x0 and box.x1 <= frame.x1 and frame.y0 <= box.y0 and box.y1 <= frame.y1):
+            return True
+        if any(j != i and box.overlaps(ax.bbox) for j, ax in enumerate(fig.axes)):
+            return True
+        if any(j != i and box.overlaps(other) for j, other in owned):
+            return True
+    return False
+
+
+def envelope_indices(x: np.ndarray, y: np.ndarray, columns: int) -> np.ndarray:
+    """The samples that draw ``y(x)`` as it looks on ``columns`` pixel columns: in each of
+    ``columns`` equal slices of ``x``'s range, the sample of the minimum and the one of the
+    maximum (the first of equal ones), with the first and last samples, in time order.
+
+    A line drawn through them covers, in every pixel column at least as wide as a slice, the same
+    span as the line through every sample (min to max), and passes through every extreme exactly:
+    the global maximum and minimum are among them. ``x`` must be increasing; where ``y`` is not
+    finite (a gap in the line), the gap's first and last samples are kept.
+
+    Parameters
+    ----------
+    x, y : ndarray
+        Abscissae (increasing, e.g. time, s) and values.
+    columns : int
+        Number of slices (at least the pixel columns the axes spans).
+
+    Returns
+    -------
+    ndarray
+        Increasing indices into ``x`` and ``y``.
+    """
+    n = y.size
+    if n <= 4 * columns or not x[-1] > x[0]:
+        return np.arange(n)
+    finite = np.isfinite(y)
+    if not finite.all():  # the finite samples' envelope, and each gap's first and last sample
+        inside = np.flatnonzero(finite)
+        edges = np.flatnonzero(~finite & (np.r_[finite[1:], False] | np.r_[False, finite[:-1]]))
+        kept = inside[envelope_indices(x[inside], y[inside], columns)] if inside.size > 1 else inside
+        return np.unique(np.concatenate([[0, n - 1], kept, edges]))
+    column = np.minimum(((x - x[0]) * (columns / (x[-1] - x[0]))).astype(np.intp), columns - 1)
+    starts = np.flatnonzero(np.r_[True, column[1:] != column[:-1]])
+    counts = np.diff(np.r_[starts, n])
+    picked = [np.array([0, n - 1])]
+    for reduce in (np.minimum, np.maximum):
+        extreme = np.repeat(reduce.reduceat(y, starts), counts)
+        hits = np.flatnonzero(y == extreme)
+        picked.append(hits[np.searchsorted(hits, starts)])  # the first extreme in each slice
+    return np.unique(np.concatenate(picked))
+
+
+def plot_trace(ax, x: np.ndarray, y: np.ndarray, dpi: int = DPI, **style):
+    """``ax.plot(x, y, **style)`` through :func:`envelope_indices` when the trace has many more
+    samples than the figure has pixel columns (its width at ``dpi``, at least the axes' width):
+    the same picture, every extreme kept, drawn in a fraction of the time. Returns the line."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    columns = int(math.ceil(ax.figure.get_figwidth() * dpi))
+    keep = envelope_indices(x, y, columns)
+    (line,) = ax.plot(x[keep], y[keep], **style)
+    return line
 
 
 def level_floor_dB(levels: list[np.ndarray], span_dB: float = 80.0) -> float:
@@ -80,7 +194,7 @@ def contact_force_figure(results: dict, path: Path | list[Path], wheel: int = 0,
     for ax, (model, result) in zip(axes[:, 0], results.items()):
         if settling_s:
             shade_settling(ax, settling_s, float(result.time[0]))
-        ax.plot(result.time, result.wheels[wheel].contact_force * 1e-3, lw=0.8)
+        plot_trace(ax, result.time, result.wheels[wheel].contact_force * 1e-3, lw=0.8)
         ax.axhline(result.statics.contact_force * 1e-3, color="0.6", lw=0.6, ls="--", label="static")
         ax.set_ylabel("contact force (kN)")
         name = result.wheels[wheel].label
@@ -88,8 +202,8 @@ def contact_force_figure(results: dict, path: Path | list[Path], wheel: int = 0,
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="upper right")
     axes[-1, 0].set_xlabel("time (s)")
-    fig.tight_layout()
-    return save_figure(fig, path)
+    margins_layout(fig)
+    return save_figure(fig, path, check_layout=True)
 
 
 def wheel_forces_figure(result, path: Path | list[Path]) -> list[Path]:
@@ -104,14 +218,14 @@ def wheel_forces_figure(result, path: Path | list[Path]) -> list[Path]:
                              squeeze=False)
     for ax, (vehicle, wheels) in zip(axes[:, 0], groups.items()):
         for wheel in wheels:
-            ax.plot(result.time, wheel.contact_force * 1e-3, lw=0.7, label=wheel.label)
+            plot_trace(ax, result.time, wheel.contact_force * 1e-3, lw=0.7, label=wheel.label)
         ax.set_ylabel("contact force (kN)")
         ax.set_title(f"{vehicle}, {LABELS.get(result.contact_model, result.contact_model)}", fontsize=10)
         ax.legend(fontsize=7, loc="upper right")
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("time (s)")
-    fig.tight_layout()
-    return save_figure(fig, path)
+    margins_layout(fig)
+    return save_figure(fig, path, check_layout=True)
 
 
 def bodies_figure(result, path: Path | list[Path]) -> list[Path]:
@@ -123,11 +237,11 @@ def bodies_figure(result, path: Path | list[Path]) -> list[Path]:
     for ax, (quantity, label, scale) in zip(axes[:, 0], panels):
         for name, history in result.bodies.items():
             if f" {quantity}" in name:
-                ax.plot(result.time, history * scale, lw=0.7, label=name)
+                plot_trace(ax, result.time, history * scale, lw=0.7, label=name)
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
         if ax.lines:
             ax.legend(fontsize=6, loc="upper right")
     axes[-1, 0].set_xlabel("time (s)")
-    fig.tight_layout()
-    return save_figure(fig, path)
+    margins_layout(fig)
+    return save_figure(fig, path, check_layout=True)

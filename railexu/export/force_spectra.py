@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from railexu.bands import nominal_centre
-from railexu.export.figures import LABELS, band_levels_plot, level_floor_dB, plt, save_figure
+from railexu.export.figures import LABELS, band_levels_plot, level_floor_dB, margins_layout, plt, save_figure
 from railexu.export.tables import write_csv
 
 
@@ -47,5 +47,5 @@ def force_spectrum_figure(forces, model: str, path: Path | list[Path]) -> list[P
     ax.set_ylabel("contact force level (dB re 1 N)")
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=6 if len(forces.labels) > 6 else 8, ncol=max(1, (len(forces.labels) + 7) // 8))
-    fig.tight_layout()
-    return save_figure(fig, path)
+    margins_layout(fig, bottom_in=0.55)
+    return save_figure(fig, path, check_layout=True)

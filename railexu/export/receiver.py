@@ -6,7 +6,8 @@ from pathlib import Path
 import numpy as np
 
 from railexu.bands import nominal_centre
-from railexu.export.figures import LABELS, band_levels_plot, level_floor_dB, plt, save_figure, shade_settling
+from railexu.export.figures import (LABELS, band_levels_plot, level_floor_dB, margins_layout, plot_trace, plt,
+                                    save_figure, shade_settling)
 from railexu.export.tables import write_csv
 
 
@@ -100,7 +101,7 @@ def receiver_velocity_figure(velocities: dict, path: Path | list[Path], passage=
     for i, (ax, (model, v)) in enumerate(zip(axes[0], velocities.items())):
         shade_settling(ax, settling_s, float(v.time[0]))
         _mark_passage(ax, passage, i == 0)
-        ax.plot(v.time, v.velocity * 1e3, lw=0.6)
+        plot_trace(ax, v.time, v.velocity * 1e3, lw=0.6)
         ax.set_title(f"{LABELS.get(model, model)}, receiver at {v.receiver_position:g} m", fontsize=10)
         ax.set_xlabel("time (s)")
         ax.set_xlim(v.time[0], v.time[-1])
@@ -110,8 +111,8 @@ def receiver_velocity_figure(velocities: dict, path: Path | list[Path], passage=
         axes[0, 0].legend(fontsize=7, loc="lower left")
     if title:
         fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    return save_figure(fig, path)
+    margins_layout(fig, top_in=0.55 if title else 0.3)
+    return save_figure(fig, path, check_layout=True)
 
 
 def receiver_motion_figure(measures, passage, settling_s: float, model: str, path: Path | list[Path]) -> list[Path]:
@@ -125,21 +126,21 @@ def receiver_motion_figure(measures, passage, settling_s: float, model: str, pat
     for i, (ax, (key, label, scale, running)) in enumerate(zip(axes, panels)):
         shade_settling(ax, settling_s, float(t[0]))
         _mark_passage(ax, passage, i == 0)
-        ax.plot(t, measures.signals[key] * scale, lw=0.5, color="0.35", label=label.split(" (")[0])
+        plot_trace(ax, t, measures.signals[key] * scale, lw=0.5, color="0.35", label=label.split(" (")[0])
         if running:
             for suffix, style in (("fast", "-"), ("linear", "--")):
                 series = measures.running[f"{running}_{suffix}"]
                 name = ("running RMS 0.125 s fast" if suffix == "fast"
                         else f"running RMS {series.time_constant_s:g} s")
-                ax.plot(series.time_s, series.rms * scale, lw=1.1, ls=style, label=name)
+                plot_trace(ax, series.time_s, series.rms * scale, lw=1.1, ls=style, label=name)
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=6, loc="upper right", ncol=2)
     axes[0].set_title(f"receiver at {passage.receiver_position_m:g} m, {LABELS.get(model, model)}"
                       if passage is not None else LABELS.get(model, model), fontsize=10)
     axes[-1].set_xlabel("time (s)")
-    fig.tight_layout()
-    return save_figure(fig, path)
+    margins_layout(fig)
+    return save_figure(fig, path, check_layout=True)
 
 
 def receiver_spectrum_figure(spectra: dict, path: Path | list[Path]) -> list[Path]:
@@ -165,8 +166,8 @@ def receiver_spectrum_figure(spectra: dict, path: Path | list[Path]) -> list[Pat
         ax.set_ylabel(f"{name} level ({unit})")
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=8)
-    fig.tight_layout()
-    return save_figure(fig, path)
+    margins_layout(fig, gap_in=0.9)
+    return save_figure(fig, path, check_layout=True)
 
 
 def write_ground_force_spectrum(spectrum, path: Path) -> Path:
