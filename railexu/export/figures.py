@@ -233,7 +233,8 @@ def bodies_figure(result, path: Path | list[Path]) -> list[Path]:
     (m/s^2), one panel each, every body labelled."""
     panels = [("bounce", "bounce (mm)", 1e3), ("pitch", "pitch (mrad)", 1e3),
               ("acceleration", "vertical acceleration (m/s²)", 1.0)]
-    fig, axes = plt.subplots(len(panels), 1, figsize=(7.0, 7.5), sharex=True, squeeze=False)
+    # 8 in: a panel (2.1 in) is taller than its longest label, "vertical acceleration (m/s²)"
+    fig, axes = plt.subplots(len(panels), 1, figsize=(7.0, 8.0), sharex=True, squeeze=False)
     for ax, (quantity, label, scale) in zip(axes[:, 0], panels):
         for name, history in result.bodies.items():
             if f" {quantity}" in name:

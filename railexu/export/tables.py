@@ -21,16 +21,15 @@ def write_csv(path: Path, columns: Sequence[str], data: Sequence[np.ndarray]) ->
     """Write equal-length columns with a header row, each number as ``%.10g``.
 
     The text is what ``numpy.savetxt(..., fmt="%.10g", delimiter=",")`` writes, byte for byte, but
-    formatted a chunk of rows per ``%`` operation instead of a Python call per row: about twice as
-    fast for a run's time histories (100,000 rows of 8 columns: 0.34 s against 0.61 s).
+    formatted by array operations a chunk of rows at a time (:func:`railexu.export.csv_text.format_rows`).
     """
-    table = np.column_stack([np.asarray(d, dtype=float) for d in data])
-    row = ",".join(["%.10g"] * table.shape[1]) + "\n"
-    with open(path, "w", encoding="utf-8", newline="\n") as f:
-        f.write(",".join(columns) + "\n")
+    from railexu.export.csv_text import format_rows
+
+    table = np.column_stack([np.asarray(d, dtype=float) for d in data]) if len(data) else np.zeros((0, 0))
+    with open(path, "wb") as f:
+        f.write((",".join(columns) + "\n").encode("utf-8"))
         for start in range(0, len(table), _CSV_CHUNK_ROWS):
-            chunk = table[start:start + _CSV_CHUNK_ROWS]
-            f.write((row * len(chunk)) % tuple(chunk.ravel().tolist()))
+            f.write(format_rows(table[start:start + _CSV_CHUNK_ROWS]))
     return path
 
 
