@@ -69,7 +69,7 @@ def _decimated(time: np.ndarray, arrays: list[np.ndarray], rate: StoredRate) -> 
 
     if not arrays:
         return time[::rate.factor], []
-    time_out, values = decimate(time, np.vstack(arrays), rate.rate_Hz)
+    time_out, values = decimate(time, list(arrays), rate.rate_Hz)  # the rows as they are: no stacked copy
     return time_out, list(values)
 
 
@@ -117,13 +117,19 @@ def channel_columns(wheel, channels: list[str]) -> tuple[list[str], list[np.ndar
     return [CHANNELS[n][0] for n in names], [getattr(wheel, n) for n in names]
 
 
+def history_tables(view, scenario, folder: Path) -> list[tuple[Path, list[str], list[np.ndarray]]]:
+    """The ``time_history*.csv`` tables of ``view`` (path, columns, data), as
+    :func:`write_csv_histories` writes them."""
+    channels = scenario.output.channels_for(scenario.support)
+    tables = []
+    for i, wheel in enumerate(view.wheels):
+        columns, arrays = channel_columns(wheel, channels)
+        tables.append((folder / f"{history_stem(scenario, i, wheel)}.csv", ["time_s", *columns],
+                       [view.time, *arrays]))
+    return tables
+
+
 def write_csv_histories(view, scenario, folder: Path) -> list[Path]:
     """One ``time_history*.csv`` per wheel of ``view`` (the stored view of a result): ``time_s`` and
     the ``[output] channels``, numbers as ``%.10g``."""
-    channels = scenario.output.channels_for(scenario.support)
-    paths = []
-    for i, wheel in enumerate(view.wheels):
-        columns, arrays = channel_columns(wheel, channels)
-        paths.append(write_csv(folder / f"{history_stem(scenario, i, wheel)}.csv", ["time_s", *columns],
-                               [view.time, *arrays]))
-    return paths
+    return [write_csv(*table) for table in history_tables(view, scenario, folder)]

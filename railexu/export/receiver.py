@@ -11,11 +11,15 @@ from railexu.export.figures import (LABELS, band_levels_plot, level_floor_dB, ma
 from railexu.export.tables import write_csv
 
 
+def receiver_velocity_table(velocity, path: Path) -> tuple[Path, list[str], list[np.ndarray]]:
+    """The table of :func:`write_receiver_velocity` (path, columns, data)."""
+    shares = [f"wheel{i + 1}_m_s" for i in range(len(velocity.shares))]
+    return path, ["time_s", "rail_velocity_m_s", *shares], [velocity.time, velocity.velocity, *velocity.shares]
+
+
 def write_receiver_velocity(velocity, path: Path) -> Path:
     """receiver_velocity.csv: time_s, rail_velocity_m_s (upward), wheel1_m_s, wheel2_m_s, ..."""
-    shares = [f"wheel{i + 1}_m_s" for i in range(len(velocity.shares))]
-    return write_csv(path, ["time_s", "rail_velocity_m_s", *shares],
-                     [velocity.time, velocity.velocity, *velocity.shares])
+    return write_csv(*receiver_velocity_table(velocity, path))
 
 
 #: Columns of receiver_velocity.csv on a discrete track (the track's own sensors).
@@ -29,18 +33,23 @@ SLAB_RECEIVER_COLUMNS = ["time_s", "rail_velocity_m_s", "rail_displacement_m", "
                          "slab_velocity_m_s", "slab_displacement_m", "ground_force_per_length_N_m"]
 
 
+def track_receiver_table(receiver, path: Path) -> tuple[Path, list[str], list[np.ndarray]]:
+    """The table of :func:`write_track_receiver` (path, columns, data)."""
+    if receiver.ground_force_per_length is not None:
+        return (path, SLAB_RECEIVER_COLUMNS,
+                [receiver.time, receiver.velocity, receiver.displacement, receiver.acceleration,
+                 receiver.slab_velocity, receiver.slab_displacement, receiver.ground_force_per_length])
+    return (path, TRACK_RECEIVER_COLUMNS,
+            [receiver.time, receiver.velocity, receiver.displacement, receiver.acceleration,
+             receiver.sleeper_velocity, receiver.sleeper_displacement])
+
+
 def write_track_receiver(receiver, path: Path) -> Path:
     """receiver_velocity.csv of a discrete track: the rail's velocity, displacement and acceleration at
     the receiver and the nearest sleeper's velocity and displacement (upward; displacements from
     the track at rest under its own weight), every time step, as its sensors recorded them. On a
     floating slab (:data:`SLAB_RECEIVER_COLUMNS`): the slab under the receiver and the ground force per metre."""
-    if receiver.ground_force_per_length is not None:
-        return write_csv(path, SLAB_RECEIVER_COLUMNS,
-                         [receiver.time, receiver.velocity, receiver.displacement, receiver.acceleration,
-                          receiver.slab_velocity, receiver.slab_displacement, receiver.ground_force_per_length])
-    return write_csv(path, TRACK_RECEIVER_COLUMNS,
-                     [receiver.time, receiver.velocity, receiver.displacement, receiver.acceleration,
-                      receiver.sleeper_velocity, receiver.sleeper_displacement])
+    return write_csv(*track_receiver_table(receiver, path))
 
 
 def write_receiver_spectrum(spectrum: tuple[np.ndarray, np.ndarray], path: Path,

@@ -9,13 +9,14 @@ from typing import Any
 from railexu.export.figures import bodies_figure, contact_force_figure, wheel_forces_figure
 from railexu.export.folder import atomic_folder
 from railexu.export.force_spectra import force_spectrum_figure, write_force_psd, write_force_spectrum
-from railexu.export.histories import StoredRate, history_stem, stored_rate, stored_view, write_csv_histories
+from railexu.export.histories import StoredRate, history_stem, history_tables, stored_rate, stored_view
 from railexu.export.metadata import run_metadata, versions
+from railexu.export.parallel_tables import write_tables
 from railexu.export.receiver import (receiver_motion_figure, receiver_spectrum_figure, receiver_velocity_figure,
-                                     write_ground_force_spectrum, write_insertion_loss, write_receiver_motion,
-                                     write_receiver_psd, write_receiver_spectrum, write_receiver_velocity,
-                                     write_track_receiver)
-from railexu.export.tables import write_bodies, write_summary_json
+                                     receiver_velocity_table, track_receiver_table, write_ground_force_spectrum,
+                                     write_insertion_loss, write_receiver_motion, write_receiver_psd,
+                                     write_receiver_spectrum)
+from railexu.export.tables import bodies_table, write_csv, write_summary_json
 from railexu.export.units import with_units
 from railexu.post.run_analysis import spectra_summary
 
@@ -110,24 +111,41 @@ def time_history_name(scenario, index: int, wheel) -> str:
     return history_stem(scenario, index, wheel) + ".csv"
 
 
-def write_model_folder(outcome, model: str, folder: Path, view=None) -> list[Path]:
+def large_tables(outcome, model: str, folder: Path, view) -> list:
+    """The large CSV tables of one contact model's folder (path, columns, data), with ``[output]
+    format = "csv"``: time_history*.csv, bodies.csv (vehicle bodies) and receiver_velocity.csv (a
+    receiver); none in HDF5 format."""
+    scenario = outcome.scenario
+    if scenario.output.format != "csv":
+        return []
+    tables = history_tables(view, scenario, folder)
+    if outcome.results[model].bodies:
+        tables.append(bodies_table(folder / "bodies.csv", view))
+    if model in outcome.receiver:
+        table = track_receiver_table if scenario.discrete_track is not None else receiver_velocity_table
+        tables.append(table(outcome.receiver[model], folder / "receiver_velocity.csv"))
+    return tables
+
+
+def write_model_folder(outcome, model: str, folder: Path, view=None, *, tables_apart: bool = False) -> list[Path]:
     """One contact model's files: summary.json, contact_force.png, with ``[output] format = "csv"``
     time_history.csv (+ one per further wheel), and with a receiver receiver_spectrum.csv/.png
     (and receiver_velocity.csv in CSV format). ``view``: the result at the stored rate
     (:func:`railexu.export.histories.stored_view`; made here when not given): the stored histories
-    and the figures come from it, summary.json from the full-rate result."""
+    and the figures come from it, summary.json from the full-rate result. ``tables_apart``: the
+    :func:`large_tables` are written by the caller (their paths are still returned)."""
     result = outcome.results[model]
-    csv = outcome.scenario.output.format == "csv"
     draw = outcome.scenario.output.figures
     rate = stored_rate(result, outcome.scenario.output)
     view = view if view is not None else stored_view(result, rate, drawn_or_stored(outcome.scenario))
     folder.mkdir(parents=True, exist_ok=True)
-    paths = write_csv_histories(view, outcome.scenario, folder) if csv else []
-    if result.bodies:
-        if csv:
-            paths.append(write_bodies(folder / "bodies.csv", view))
-        if draw:
-            paths += bodies_figure(view, folder / "bodies.png")
+    tables = large_tables(outcome, model, folder, view)
+    paths = [table[0] for table in tables]
+    if not tables_apart:
+        for table in tables:
+            write_csv(*table)
+    if result.bodies and draw:
+        paths += bodies_figure(view, folder / "bodies.png")
     paths.append(write_summary_json(folder / "summary.json", summary(outcome, model)))
     analysis = outcome.analysis.get(model)
     settling = analysis.settling.time_s if analysis is not None else None
@@ -137,9 +155,6 @@ def write_model_folder(outcome, model: str, folder: Path, view=None) -> list[Pat
             paths += wheel_forces_figure(view, folder / "contact_force_wheels.png")
     if analysis is not None:
         paths += _analysis_files(analysis, model, folder, draw)
-    if model in outcome.receiver and csv:
-        write = write_track_receiver if outcome.scenario.discrete_track is not None else write_receiver_velocity
-        paths.append(write(outcome.receiver[model], folder / "receiver_velocity.csv"))
     if model in outcome.ground_spectra:
         paths.append(write_ground_force_spectrum(outcome.ground_spectra[model], folder / "ground_force_spectrum.csv"))
     if outcome.insertion_loss is not None:
@@ -225,32 +240,43 @@ def write_run(outcome, out_dir: str | Path, *, overwrite: bool = False) -> Path:
     track adds receptance.csv, receptance.png and track_fit.json at the top.
     """
     with atomic_folder(out_dir, "run", overwrite=overwrite) as work:
-        models = list(outcome.results)
         views = stored_views(outcome)
         if outcome.scenario.output.format == "hdf5":
             write_hdf5(outcome, views, work / HDF5_NAME)
-        draw = outcome.scenario.output.figures
-        if len(models) == 1:
-            write_model_folder(outcome, models[0], work, views[models[0]])
-            if outcome.receiver and draw:
-                receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png", passage=_passage(outcome),
-                                         settling_s=_settling(outcome))
-        else:
-            for model in models:
-                write_model_folder(outcome, model, work / model, views[model])
-            if draw:
-                contact_force_figure(views, work / "contact_force.png", settling_s=_settling(outcome))
-            if outcome.receiver and draw:
-                receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png", passage=_passage(outcome),
-                                         settling_s=_settling(outcome))
-                receiver_spectrum_figure({m: a.receiver.spectra for m, a in outcome.analysis.items()},
-                                         work / "receiver_spectrum.png")
-            write_summary_json(work / "summary.json", {"contact_models": models,
-                                                       **{m: with_units(outcome.metrics(m)) for m in models},
-                                                       "versions": versions(),
-                                                       "metadata": run_metadata(outcome.scenario)})
-        if outcome.fit is not None:
-            from railexu.export.track import write_track_outputs
-
-            write_track_outputs(outcome.fit, outcome.scenario.continuous_track, work, kernel=outcome.kernel)
+        models = list(outcome.results)
+        folders = {m: work if len(models) == 1 else work / m for m in models}
+        tables = []
+        for model in models:
+            folders[model].mkdir(parents=True, exist_ok=True)
+            tables += large_tables(outcome, model, folders[model], views[model])
+        # the large tables in worker processes (a train's), while this one draws and writes the rest
+        write_tables(tables, alongside=lambda: _write_the_rest(outcome, work, views, folders))
     return Path(os.path.abspath(out_dir))
+
+
+def _write_the_rest(outcome, work: Path, views: dict[str, Any], folders: dict[str, Path]) -> None:
+    """Everything of :func:`write_run` but the large tables: figures, summaries, spectra, track fit."""
+    models = list(outcome.results)
+    draw = outcome.scenario.output.figures
+    for model in models:
+        write_model_folder(outcome, model, folders[model], views[model], tables_apart=True)
+    if len(models) == 1:
+        if outcome.receiver and draw:
+            receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png", passage=_passage(outcome),
+                                     settling_s=_settling(outcome))
+    else:
+        if draw:
+            contact_force_figure(views, work / "contact_force.png", settling_s=_settling(outcome))
+        if outcome.receiver and draw:
+            receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png", passage=_passage(outcome),
+                                     settling_s=_settling(outcome))
+            receiver_spectrum_figure({m: a.receiver.spectra for m, a in outcome.analysis.items()},
+                                     work / "receiver_spectrum.png")
+        write_summary_json(work / "summary.json", {"contact_models": models,
+                                                   **{m: with_units(outcome.metrics(m)) for m in models},
+                                                   "versions": versions(),
+                                                   "metadata": run_metadata(outcome.scenario)})
+    if outcome.fit is not None:
+        from railexu.export.track import write_track_outputs
+
+        write_track_outputs(outcome.fit, outcome.scenario.continuous_track, work, kernel=outcome.kernel)

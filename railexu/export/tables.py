@@ -75,9 +75,14 @@ def write_summary_json(path: Path, data: dict[str, Any]) -> Path:
     return path
 
 
+def bodies_table(path: Path, result) -> tuple[Path, list[str], list[np.ndarray]]:
+    """The table of :func:`write_bodies` (path, columns, data)."""
+    names = list(result.bodies)
+    return (path, ["time_s", *(f"{n} ({result.body_units[n]})" for n in names)],
+            [result.time, *(result.bodies[n] for n in names)])
+
+
 def write_bodies(path: Path, result) -> Path:
     """bodies.csv: ``time_s`` and every vehicle body history of ``result.bodies``, each column named
     by its quantity and unit (``vehicle 1 carbody bounce (m)``)."""
-    names = list(result.bodies)
-    return write_csv(path, ["time_s", *(f"{n} ({result.body_units[n]})" for n in names)],
-                     [result.time, *(result.bodies[n] for n in names)])
+    return write_csv(*bodies_table(path, result))

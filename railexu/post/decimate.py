@@ -8,9 +8,9 @@ A linear-phase low-pass FIR (a windowed sinc, Kaiser window sized by Kaiser's fo
 :func:`scipy.signal.firwin` and :func:`scipy.signal.kaiserord` compute, written here with numpy so
 that storing a run's histories does not import scipy.signal, seconds on a loaded machine; the tests
 check the response with :func:`scipy.signal.freqz`), applied centred on each sample (zero phase) by
-FFT convolution in overlap-save blocks of a fixed FFT size (:data:`BLOCK_FFT_SIZE`; every block
-of every channel in one :func:`scipy.fft.rfft` call, on all cores), of which every q-th sample is
-kept (``time[::q]``). The blocks give the same filtered samples as one FFT of the whole record
+FFT convolution in overlap-save blocks of a fixed FFT size (:data:`BLOCK_FFT_SIZE`; groups of
+blocks of every channel in one :func:`scipy.fft.rfft` call), of which every q-th sample is kept
+(``time[::q]``). The blocks give the same filtered samples as one FFT of the whole record
 (the same linear convolution, only its rounding differs: ~1e-15 of the signal's largest
 value), and cost a fifth of it for a train's 815,000-sample histories. With ``f_out = f_in/q``:
 
@@ -191,59 +191,93 @@ def decimate(time_s: np.ndarray, values: np.ndarray, output_rate_Hz: float,
         Filtered samples at those times, same unit.
     """
     t = np.asarray(time_s, dtype=float)
-    x = np.asarray(values, dtype=float)
     step = (t[-1] - t[0]) / (t.size - 1)
     q = decimation_ratio(step, output_rate_Hz)
+    rows = [np.asarray(row, dtype=float) for row in values] if isinstance(values, (list, tuple)) else None
+    x = None if rows is not None else np.asarray(values, dtype=float)
     if q == 1:
-        return t.copy(), x.copy()
-    h = anti_alias_filter(q, attenuation_dB)
-    half = (h.size - 1) // 2
-    if x.shape[-1] <= half:
-        raise ValueError(f"{x.shape[-1]} samples are too few to decimate by {q} ({h.size}-tap filter)")
-    padding = [(0, 0)] * (x.ndim - 1) + [(half, half)]
-    padded = np.pad(x, padding, mode="reflect", reflect_type="odd")
-    return t[::q], fir_every_qth(padded, h, q)
+        return t.copy(), (np.array(rows) if rows is not None else x.copy())
+    if rows is None:
+        out = filter_rows(list(x.reshape(-1, x.shape[-1])), anti_alias_filter(q, attenuation_dB), q)
+        return t[::q], out.reshape(*x.shape[:-1], out.shape[-1])
+    return t[::q], filter_rows(rows, anti_alias_filter(q, attenuation_dB), q)
 
 
-#: FFT size of the overlap-save blocks of :func:`fir_every_qth` (2^14: a block keeps 98 % of its
-#: samples for the 255 taps of q = 5, and its spectra stay in the processor's caches; measured
-#: against 2^12 .. 2^16 on a train's histories, the fastest, by some 15 %).
+#: FFT size of the overlap-save blocks of :func:`filter_rows` (2^14: a block keeps 98 % of its
+#: samples for the 255 taps of q = 5; measured against 2^12 .. 2^16 on a train's histories, the
+#: fastest, by some 15 %).
 BLOCK_FFT_SIZE = 1 << 14
+#: Bytes of one group of blocks transformed at a time (all channels): the spectra stay in the
+#: processor's caches, and no array of the whole record is made but the padded input and the output.
+BLOCK_GROUP_BYTES = 1 << 22
 
 
-def fir_every_qth(padded: np.ndarray, h: np.ndarray, q: int) -> np.ndarray:
-    """Every q-th sample of the "valid" linear convolution of ``padded`` with ``h`` (time along the
-    last axis): ``np.convolve(row, h, "valid")[::q]`` for each row, by overlap-save FFT blocks.
+def filter_rows(rows: list[np.ndarray], h: np.ndarray, q: int) -> np.ndarray:
+    """Every q-th sample of each row filtered by ``h`` centred on each sample (zero phase), the
+    ends continued by odd reflection (see the module docstring): with ``half = (h.size - 1) // 2``,
+    ``np.convolve(padded_row, h, "valid")[::q]`` of each row padded by ``half`` reflected samples at
+    each end, computed by overlap-save FFT blocks.
 
     Parameters
     ----------
-    padded : ndarray
-        Samples, [..., n] (n >= h.size).
+    rows : list of ndarray
+        Channels of equal length n > half.
     h : ndarray
-        FIR coefficients.
+        FIR coefficients (odd length).
     q : int
         Keep every q-th output sample, from the first.
 
     Returns
     -------
     ndarray
-        [..., ceil((n - h.size + 1) / q)] samples.
+        [channels, ceil(n / q)] samples.
     """
     taps = h.size
-    valid = padded.shape[-1] - taps + 1
+    half = (taps - 1) // 2
+    n = rows[0].size if rows else 0
+    if n <= half:
+        raise ValueError(f"{n} samples are too few to decimate by {q} ({taps}-tap filter)")
     size = max(BLOCK_FFT_SIZE, sp_fft.next_fast_len(4 * taps, real=True))
     hop = (size - taps + 1) // q * q  # outputs per block, a multiple of q: each keeps its i = 0, q, 2q, ...
-    if hop >= valid:  # a short record: one block
-        size = sp_fft.next_fast_len(padded.shape[-1], real=True)
-        hop = valid + (-valid) % q
-    blocks = -(-valid // hop)
-    lead = padded.shape[:-1]
-    extended = np.zeros((*lead, max(blocks * hop + taps - 1, padded.shape[-1])))
-    extended[..., :padded.shape[-1]] = padded
-    # block b holds the input samples b*hop .. b*hop + hop + taps - 2 (a view; rfft zero-pads it to size)
-    windows = np.lib.stride_tricks.sliding_window_view(extended, hop + taps - 1, axis=-1)[..., ::hop, :][..., :blocks, :]
-    spectra = sp_fft.rfft(windows, size, axis=-1, workers=-1)
-    spectra *= sp_fft.rfft(h, size)
-    # a circular convolution of size >= hop + taps - 1: its samples taps-1 .. taps-2+hop are the linear one's
-    out = sp_fft.irfft(spectra, size, axis=-1, workers=-1)[..., taps - 1:taps - 1 + hop:q]
-    return out.reshape(*lead, -1)[..., :-(-valid // q)]
+    if hop >= n:  # a short record: one block
+        size = sp_fft.next_fast_len(n + taps - 1, real=True)
+        hop = n + (-n) % q
+    blocks = -(-n // hop)
+    response = sp_fft.rfft(h, size)
+    out = np.empty((len(rows), blocks * (hop // q)))
+    # a few channels at a time: their padded input (at most PADDED_BYTES) is reused from the heap
+    # from one group to the next, where one buffer of every channel would be fresh pages each call
+    together = max(1, PADDED_BYTES // (8 * (blocks * hop + taps - 1)))
+    for first in range(0, len(rows), together):
+        _filter_group(rows[first:first + together], out[first:first + together], h, q, size, hop, response)
+    return out[:, :-(-n // q)]
+
+
+#: Bytes of padded input filtered at a time (below glibc's largest mmap threshold, 32 MiB).
+PADDED_BYTES = 16 << 20
+
+
+def _filter_group(rows: list[np.ndarray], out: np.ndarray, h: np.ndarray, q: int, size: int, hop: int,
+                  response: np.ndarray) -> None:
+    """:func:`filter_rows` of a few rows into ``out`` (see there), with its block layout."""
+    taps = h.size
+    half = (taps - 1) // 2
+    n = rows[0].size
+    channels, length = out.shape
+    blocks = length // (hop // q)
+    # the padded input, written once: odd reflection about the end samples, zeros past the end
+    padded = np.zeros((channels, blocks * hop + taps - 1))
+    for row, target in zip(rows, padded):
+        target[half:half + n] = row
+        target[:half] = 2.0 * row[0] - row[half:0:-1]
+        target[half + n:half + n + half] = 2.0 * row[-1] - row[-2:-half - 2:-1]
+    # block b holds the padded samples b*hop .. b*hop + hop + taps - 2 (a view; rfft zero-pads it to size)
+    windows = np.lib.stride_tricks.sliding_window_view(padded, hop + taps - 1, axis=-1)[:, ::hop, :][:, :blocks, :]
+    per_block = hop // q
+    group = max(1, BLOCK_GROUP_BYTES // (16 * (size // 2 + 1) * channels))
+    for first in range(0, blocks, group):
+        spectra = sp_fft.rfft(windows[:, first:first + group], size, axis=-1, workers=-1)
+        spectra *= response
+        # a circular convolution of size >= hop + taps - 1: its samples taps-1 .. taps-2+hop are the linear one's
+        part = sp_fft.irfft(spectra, size, axis=-1, workers=-1)[..., taps - 1:taps - 1 + hop:q]
+        out[:, first * per_block:first * per_block + part.shape[1] * per_block] = part.reshape(channels, -1)

@@ -1,0 +1,160 @@
+"""A run's large CSV tables written by forked worker processes while this process draws the figures.
+
+A train's stored histories are hundreds of megabytes of text (an 8-coach passage: 35 files,
+815 MB); formatting them is the largest part of writing its results. :func:`write_tables` shares
+the tables among ``jobs`` processes: ``jobs - 1`` forked workers (each inherits the arrays, nothing
+is sent to them) and this process, which first does its other work (``alongside``: the figures and
+the small files), then takes tables too. A table is taken by one process from a shared counter,
+largest first, and written by :func:`railexu.export.tables.write_csv`: the same bytes as a serial
+write.
+
+``jobs`` defaults to ``RAILEXU_JOBS`` (as for a train's vehicles), else the processors this
+process may use when the tables hold at least :data:`PARALLEL_MIN_NUMBERS` numbers, else 1
+(everything in this process: forking would cost more than it saves).
+
+Failures and interrupts: a worker's exception (a full disk) comes back to this process and is
+raised there, as the serial write would raise it; the other processes take no further table.
+Ctrl-C reaches the whole process group: the workers ignore it (:mod:`railexu.interrupts`) and this
+process raises :class:`~railexu.interrupts.Interrupted`; a SIGTERM reaches this process alone.
+Either way it terminates the workers (SIGTERM: each leaves at once, a file it was writing left
+half-written in the temporary folder) and waits for them to end before the exception goes on, so
+:func:`railexu.export.folder.atomic_folder` removes the temporary folder with every file in it
+after the last worker has stopped writing: never a half-written results folder.
+"""
+from __future__ import annotations
+
+import multiprocessing
+import os
+import pickle
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+import numpy as np
+
+from railexu import interrupts
+from railexu.errors import ScenarioError
+from railexu.export.tables import write_csv
+
+#: The environment variable that sets the number of processes (shared with a train's vehicles).
+JOBS_VARIABLE = "RAILEXU_JOBS"
+#: Below this many numbers (about 0.7 s of formatting) the tables are written by this process alone.
+PARALLEL_MIN_NUMBERS = 2_000_000
+
+#: A table to write: its path, column names and equal-length columns.
+Table = tuple[Path, Sequence[str], Sequence[np.ndarray]]
+
+_shared: dict[str, Any] = {}  # what the forked workers inherit: the tables and the shared counter
+
+
+def table_numbers(table: Table) -> int:
+    """How many numbers ``table`` holds."""
+    _, _, data = table
+    return sum(int(np.size(column)) for column in data)
+
+
+def table_jobs(tables: Sequence[Table], jobs: int | None = None) -> int:
+    """The number of processes for ``tables`` (see the module docstring), at most one per table.
+
+    Raises
+    ------
+    ScenarioError
+        ``RAILEXU_JOBS`` (or ``jobs``) is not a whole number >= 1.
+    """
+    if jobs is None:
+        text = os.environ.get(JOBS_VARIABLE, "").strip()
+        if text:
+            try:
+                jobs = int(text)
+            except ValueError:
+                jobs = None
+            if jobs is None or jobs < 1:
+                raise ScenarioError(f"environment variable {JOBS_VARIABLE}", text,
+                                    "a whole number >= 1 (worker processes)")
+        elif sum(table_numbers(t) for t in tables) >= PARALLEL_MIN_NUMBERS:
+            jobs = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+        else:
+            jobs = 1
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ScenarioError(f"environment variable {JOBS_VARIABLE}", jobs, "a whole number >= 1 (worker processes)")
+    return max(1, min(jobs, len(tables)))
+
+
+def write_tables(tables: Sequence[Table], alongside: Callable[[], Any] | None = None,
+                 jobs: int | None = None) -> Any:
+    """Write every table with :func:`railexu.export.tables.write_csv`, in ``jobs`` processes.
+
+    Parameters
+    ----------
+    tables : sequence of (path, columns, data)
+        The tables (their folders must exist).
+    alongside : callable, optional
+        Run by this process while the workers write (then it writes tables too).
+    jobs : int, optional
+        Processes, this one included (see :func:`table_jobs`).
+
+    Returns
+    -------
+    Any
+        What ``alongside`` returned (None without it).
+    """
+    order = sorted(tables, key=table_numbers, reverse=True)  # largest first: the processes end together
+    jobs = table_jobs(order, jobs)
+    if jobs == 1:
+        done = alongside() if alongside is not None else None
+        for path, columns, data in order:
+            write_csv(path, columns, data)
+        return done
+    context = multiprocessing.get_context("fork")
+    _shared.update(tables=order, counter=context.Value("i", 0))
+    try:
+        with interrupts.handled():  # installed before the fork: the workers inherit railexu's handlers
+            pool = context.Pool(jobs - 1)
+            try:
+                pending = [pool.apply_async(_write_in_worker) for _ in range(jobs - 1)]
+                done = alongside() if alongside is not None else None
+                _write_claimed()
+                for result in pending:
+                    result.get()
+                pool.close()
+            except BaseException:
+                pool.terminate()  # SIGTERM to every worker; join() below waits until each has ended
+                raise
+            finally:
+                pool.join()
+    finally:
+        _shared.clear()
+    return done
+
+
+def _write_claimed() -> None:
+    """Take the next table from the shared counter and write it, until none is left."""
+    tables, counter = _shared["tables"], _shared["counter"]
+    try:
+        while True:
+            with counter.get_lock():
+                index = counter.value
+                counter.value = index + 1
+            if index >= len(tables):
+                return
+            path, columns, data = tables[index]
+            write_csv(path, columns, data)
+    except Exception:
+        with counter.get_lock():  # the others take no further table
+            counter.value = len(tables)
+        raise
+
+
+def _write_in_worker() -> None:
+    """:func:`_write_claimed` in a pool's worker: a SIGTERM (the master terminating the pool)
+    makes it leave at once; an exception goes back to the master (as a plain one if it cannot be
+    pickled, which would hang the pool)."""
+    try:
+        _write_claimed()
+    except interrupts.Interrupted as exc:
+        raise SystemExit(exc.exit_status) from None
+    except Exception as exc:
+        try:
+            pickle.loads(pickle.dumps(exc))
+        except Exception:
+            raise RuntimeError(f"{type(exc).__name__}: {exc}") from None
+        raise
