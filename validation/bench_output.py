@@ -25,8 +25,10 @@ import time
 import tomllib
 from pathlib import Path
 
+#: The figure functions write_run calls, by their names in railexu.export.run (a version without one
+#: skips it): their time is the "figures" column, the rest of write_run the "histories" column.
 FIGURES = ("contact_force_figure", "wheel_forces_figure", "bodies_figure", "receiver_velocity_figure",
-           "receiver_spectrum_figure")
+           "receiver_spectrum_figure", "force_spectrum_figure", "receiver_motion_figure")
 
 
 def case_data(wheels: int, duration: float, fmt: str | None, figures: bool = True) -> dict:

@@ -20,9 +20,11 @@ def save_figure(fig, path: Path | list[Path], dpi: int = DPI, *, check_layout: b
     """Save ``fig`` to each path (the format follows the suffix: .png, .pdf vector, ...) and close it.
 
     ``check_layout``: the figure was laid out with :func:`margins_layout`; after the first save,
-    if any label, tick label or title lies outside the figure or over another panel
-    (:func:`layout_clips`), it is laid out by ``tight_layout`` and saved again."""
+    if any label or title lies outside the figure or over another panel (:func:`layout_clips`),
+    it is laid out by ``tight_layout`` and saved again."""
     paths = path if isinstance(path, list) else [path]
+    if check_layout:
+        fig.set_dpi(dpi)  # drawn at the dpi it is saved at: the check reuses the draw's text layout
     for p in paths:
         fig.savefig(p, dpi=dpi)
     if check_layout and layout_clips(fig):
@@ -57,21 +59,22 @@ def margins_layout(fig, *, left_in: float = 0.8, right_in: float = 0.2, bottom_i
 
 
 def layout_clips(fig) -> bool:
-    """Whether any axis label, tick label or title of ``fig`` (as last drawn) lies outside the
-    figure, over another panel, or over another panel's labels."""
+    """Whether any axis label or title of ``fig`` (as last drawn) lies outside the figure, over
+    another panel, or over another panel's labels.
+
+    The tick labels need no check of their own: at drawing, each axis label is placed beyond its
+    axis's tick labels, so a label inside the figure and clear of the other panels has its tick
+    labels inside and clear too. Only the texts' extents from the last drawing are looked at (no
+    ticks recomputed): a few milliseconds."""
     renderer = fig.canvas.get_renderer()
     frame = fig.bbox.padded(1.0)
     owned = []  # (panel index, box)
-    for i, ax in enumerate(fig.axes):
-        for box in (ax.xaxis.get_tightbbox(renderer), ax.yaxis.get_tightbbox(renderer)):
-            if box is not None and box.width > 0:
-                owned.append((i, box))
-        for text in (ax.title, ax._left_title, ax._right_title):
-            if text.get_visible() and text.get_text():
-                owned.append((i, text.get_window_extent(renderer)))
-    suptitle = getattr(fig, "_suptitle", None)
-    if suptitle is not None and suptitle.get_visible() and suptitle.get_text():
-        owned.append((-1, suptitle.get_window_extent(renderer)))
+    texts = [(i, text) for i, ax in enumerate(fig.axes)
+             for text in (ax.xaxis.label, ax.yaxis.label, ax.title, ax._left_title, ax._right_title)]
+    texts.append((-1, getattr(fig, "_suptitle", None)))
+    for i, text in texts:
+        if text is not None and text.get_visible() and text.get_text():
+            owned.append((i, text.get_window_extent(renderer)))
     for i, box in owned:
         if not (frame.x0 <= box.x0 and box.x1 <= frame.x1 and frame.y0 <= box.y0 and box.y1 <= frame.y1):
             return True
@@ -198,7 +201,7 @@ def contact_force_figure(results: dict, path: Path | list[Path], wheel: int = 0,
         ax.axhline(result.statics.contact_force * 1e-3, color="0.6", lw=0.6, ls="--", label="static")
         ax.set_ylabel("contact force (kN)")
         name = result.wheels[wheel].label
-        ax.set_title(LABELS.get(model, model) + (f", {name}" if name else ""), fontsize=10)
+        ax.set_title(LABELS.get(model, model) + (f", {name}" if name else ""), fontsize=10, y=1.0)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="upper right")
     axes[-1, 0].set_xlabel("time (s)")
@@ -220,7 +223,7 @@ def wheel_forces_figure(result, path: Path | list[Path]) -> list[Path]:
         for wheel in wheels:
             plot_trace(ax, result.time, wheel.contact_force * 1e-3, lw=0.7, label=wheel.label)
         ax.set_ylabel("contact force (kN)")
-        ax.set_title(f"{vehicle}, {LABELS.get(result.contact_model, result.contact_model)}", fontsize=10)
+        ax.set_title(f"{vehicle}, {LABELS.get(result.contact_model, result.contact_model)}", fontsize=10, y=1.0)
         ax.legend(fontsize=7, loc="upper right")
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("time (s)")

@@ -42,7 +42,7 @@ def force_spectrum_figure(forces, model: str, path: Path | list[Path]) -> list[P
         band_levels_plot(ax, spectrum.centre_Hz, spectrum.level_dB, floor, label=label)
     window = forces.analysed.window
     ax.set_title(f"contact force, {LABELS.get(model, model)}, {window.start_s:.3g} .. {window.end_s:.3g} s",
-                 fontsize=10)
+                 fontsize=10, y=1.0)
     ax.set_xlabel("one-third-octave band centre frequency (Hz)")
     ax.set_ylabel("contact force level (dB re 1 N)")
     if ax.get_legend_handles_labels()[0]:

@@ -111,7 +111,7 @@ def receiver_velocity_figure(velocities: dict, path: Path | list[Path], passage=
         shade_settling(ax, settling_s, float(v.time[0]))
         _mark_passage(ax, passage, i == 0)
         plot_trace(ax, v.time, v.velocity * 1e3, lw=0.6)
-        ax.set_title(f"{LABELS.get(model, model)}, receiver at {v.receiver_position:g} m", fontsize=10)
+        ax.set_title(f"{LABELS.get(model, model)}, receiver at {v.receiver_position:g} m", fontsize=10, y=1.0)
         ax.set_xlabel("time (s)")
         ax.set_xlim(v.time[0], v.time[-1])
         ax.grid(alpha=0.3)
@@ -146,7 +146,7 @@ def receiver_motion_figure(measures, passage, settling_s: float, model: str, pat
         ax.grid(alpha=0.3)
         ax.legend(fontsize=6, loc="upper right", ncol=2)
     axes[0].set_title(f"receiver at {passage.receiver_position_m:g} m, {LABELS.get(model, model)}"
-                      if passage is not None else LABELS.get(model, model), fontsize=10)
+                      if passage is not None else LABELS.get(model, model), fontsize=10, y=1.0)
     axes[-1].set_xlabel("time (s)")
     margins_layout(fig)
     return save_figure(fig, path, check_layout=True)
@@ -170,7 +170,7 @@ def receiver_spectrum_figure(spectra: dict, path: Path | list[Path]) -> list[Pat
         for model, s in spectra.items():
             band_levels_plot(ax, s[name].centre_Hz, s[name].level_dB, floor, label=LABELS.get(model, model))
         first = next(iter(spectra.values()))[name]
-        ax.set_title(f"{name} at the receiver, {first.start_s:.3g} .. {first.end_s:.3g} s", fontsize=10)
+        ax.set_title(f"{name} at the receiver, {first.start_s:.3g} .. {first.end_s:.3g} s", fontsize=10, y=1.0)
         ax.set_xlabel("one-third-octave band centre frequency (Hz)")
         ax.set_ylabel(f"{name} level ({unit})")
         if ax.get_legend_handles_labels()[0]:
