@@ -56,6 +56,19 @@ def test_small_tables_stay_in_this_process_and_the_jobs_variable_is_checked(tmp_
         table_jobs(tables_in(tmp_path))
 
 
+def _jobs_asked_for_two(folder):
+    os.environ["RAILEXU_JOBS"] = "2"
+    return table_jobs(tables_in(Path(folder)))
+
+
+def test_a_pool_worker_writes_its_tables_itself(tmp_path):
+    # a sweep's case runs in a daemonic pool worker, which may not start processes of its own
+    import multiprocessing
+
+    with multiprocessing.get_context("fork").Pool(1) as pool:
+        assert pool.apply(_jobs_asked_for_two, (str(tmp_path),)) == 1
+
+
 WRITER = """
 import sys
 import numpy as np

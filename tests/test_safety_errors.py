@@ -58,12 +58,13 @@ def test_railexu_debug_shows_the_traceback(tmp_path, capsys, monkeypatch):
 
 def test_a_full_disk_while_writing_is_one_line_naming_the_file_and_leaves_nothing(tmp_path, capsys,
                                                                                  monkeypatch):
-    import railexu.export.histories
+    import railexu.export.parallel_tables
 
     def disk_full(path, *args, **kwargs):
         raise OSError(errno.ENOSPC, "No space left on device", str(path))
 
-    monkeypatch.setattr(railexu.export.histories, "write_csv", disk_full)
+    # the writer of a run's large tables (time histories; in worker processes for a train)
+    monkeypatch.setattr(railexu.export.parallel_tables, "write_csv", disk_full)
     assert main(["run", str(scenario(tmp_path)), "--out", str(tmp_path / "results")]) == 2
     line = one_line(capsys.readouterr().err)
     assert line.startswith("railexu: error: ") and "time_history.csv: No space left on device" in line
