@@ -46,7 +46,13 @@ def _tables():
 
 
 _FIVE, _TRAILING_ZEROS, _THREE, _POWERS = _tables()
-_FIVE_T, _THREE_T = np.ascontiguousarray(_FIVE.T), np.ascontiguousarray(_THREE.T)
+# the same tables as one 8-byte word a row: a gather of words is several times faster than of 5 bytes
+_FIVE_WORDS = np.zeros((100000, 8), dtype=np.uint8)
+_FIVE_WORDS[:, :5] = _FIVE
+_FIVE_WORDS = _FIVE_WORDS.view(np.uint64)[:, 0]
+_THREE_WORDS = np.zeros((1000, 8), dtype=np.uint8)
+_THREE_WORDS[:, :3] = _THREE
+_THREE_WORDS = _THREE_WORDS.view(np.uint64)[:, 0]
 _P0 = 330  # index of 1e0 in _POWERS
 
 
@@ -108,20 +114,19 @@ def _format_block(table: np.ndarray) -> bytes:
     small = fixed & (e < 0)
     large = fixed & (e >= 0)
     scientific = ~fixed
-    # [group, number, slot] grids of 4 x 8 slots: a slot is a 1-D strided row, and the text's
-    # number-major order is a transpose of 8-byte words
-    chars = np.empty((_SLOTS // 8, n, 8), dtype=np.uint8)
-    shown = np.empty((_SLOTS // 8, n, 8), dtype=bool)
+    # [number, slot] grids: a slot is a 1-D strided column, written whole by each operation
+    chars = np.empty((n, _SLOTS), dtype=np.uint8)
+    shown = np.empty((n, _SLOTS), dtype=bool)
 
     def slot(k):
-        return k // 8, slice(None), k % 8
+        return slice(None), k
 
     chars[slot(0)] = ord("-")
     shown[slot(0)] = np.signbit(x)
     for j, c in enumerate(b"0.000"):
         chars[slot(1 + j)] = c
         shown[slot(1 + j)] = small & (j < 1 - e)
-    five_high, five_low = _FIVE[high_digits], _FIVE[low_digits]
+    five_high, five_low = (_FIVE_WORDS[k].view(np.uint8).reshape(-1, 8) for k in (high_digits, low_digits))
     count = np.where(large, np.maximum(significant, e + 1), significant)
     point = np.where(large & (significant > e + 1), e, np.where(scientific & (significant > 1), 0, -1))
     for i in range(10):
@@ -131,7 +136,7 @@ def _format_block(table: np.ndarray) -> bytes:
         shown[slot(_DIGITS + 2 * i + 1)] = point == i
     chars[slot(_DIGITS)][zero] = ord("0")
     magnitude_e = np.abs(e)
-    three = _THREE[np.minimum(magnitude_e, 999)]
+    three = _THREE_WORDS[np.minimum(magnitude_e, 999)].view(np.uint8).reshape(-1, 8)
     chars[slot(_EXPONENT)] = ord("e")
     chars[slot(_EXPONENT + 1)] = np.where(e < 0, ord("-"), ord("+"))
     for j in range(3):
@@ -141,12 +146,10 @@ def _format_block(table: np.ndarray) -> bytes:
     shown[slot(_EXPONENT + 2)] = scientific & (magnitude_e >= 100)
     shown[slot(_EXPONENT + 3)] = scientific
     shown[slot(_EXPONENT + 4)] = scientific
-    separator = chars[slot(_SLOTS - 1)].reshape(rows, columns)
-    separator[:, :-1] = ord(",")
+    separator = np.full((rows, columns), ord(","), dtype=np.uint8)
     separator[:, -1] = ord("\n")
+    chars[slot(_SLOTS - 1)] = separator.ravel()
     shown[slot(_SLOTS - 1)] = True
-    chars = np.ascontiguousarray(chars.view(np.uint64)[..., 0].T).view(np.uint8).reshape(n, _SLOTS)
-    shown = np.ascontiguousarray(shown.view(np.uint64)[..., 0].T).view(bool).reshape(n, _SLOTS)
     for i in np.flatnonzero(slow):  # zeros, inf, nan, extreme magnitudes, near-ties: Python's own text
         text = np.frombuffer(("%.10g" % x[i]).encode(), dtype=np.uint8)
         chars[i, :text.size] = text

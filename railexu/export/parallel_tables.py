@@ -11,7 +11,8 @@ write.
 ``jobs`` defaults to ``RAILEXU_JOBS`` (as for a train's vehicles), else the processors this
 process may use when the tables hold at least :data:`PARALLEL_MIN_NUMBERS` numbers, else 1
 (everything in this process: forking would cost more than it saves); always 1 in a pool's worker
-process (a sweep's case), which multiprocessing does not let fork workers of its own.
+process (a sweep's case), which multiprocessing does not let start processes of its own, and
+where processes cannot be forked (Windows).
 
 Failures and interrupts: a worker's exception (a full disk) comes back to this process and is
 raised there, as the serial write would raise it; the other processes take no further table.
@@ -77,8 +78,8 @@ def table_jobs(tables: Sequence[Table], jobs: int | None = None) -> int:
             jobs = 1
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise ScenarioError(f"environment variable {JOBS_VARIABLE}", jobs, "a whole number >= 1 (worker processes)")
-    if multiprocessing.current_process().daemon:  # a pool's worker (a sweep's case) may not fork workers
-        return 1
+    if multiprocessing.current_process().daemon or "fork" not in multiprocessing.get_all_start_methods():
+        return 1  # a pool's worker (a sweep's case) may not start processes; no fork (Windows)
     return max(1, min(jobs, len(tables)))
 
 
