@@ -69,22 +69,35 @@ def _decimated(time: np.ndarray, arrays: list[np.ndarray], rate: StoredRate) -> 
 
     if not arrays:
         return time[::rate.factor], []
-    time_out, values = decimate(time, np.vstack(arrays), rate.rate_Hz)
+    time_out, values = decimate(time, list(arrays), rate.rate_Hz)  # the rows as they are: no stacked copy
     return time_out, list(values)
 
 
-def stored_view(result, rate: StoredRate):
+#: Channels that are linear in time (the wheel's position at constant speed): the view keeps every
+#: q-th sample as it is. The anti-alias filter (symmetric, unit gain at 0 Hz, the ends continued by
+#: odd reflection) passes a straight line unchanged, so this is what it would give, to rounding.
+LINEAR_CHANNELS = ("position",)
+
+
+def stored_view(result, rate: StoredRate, channels: list[str] | None = None):
     """``result`` at the stored rate: a copy whose time, wheel histories and body histories are
     filtered and decimated (``result`` itself when q = 1). Its metrics are not to be used: they are
-    the full-rate result's."""
+    the full-rate result's.
+
+    ``channels``: the wheel histories to decimate (names of :data:`WHEEL_ARRAYS`), the others are
+    None in the view (nothing stores or draws them); None: every one. The wheel's position is kept
+    every q-th sample without a filter (:data:`LINEAR_CHANNELS`)."""
     if rate.factor == 1:
         return result
     wheels = []
     time = result.time[::rate.factor]
+    wanted = WHEEL_ARRAYS if channels is None else [n for n in WHEEL_ARRAYS if n in channels]
     for wheel in result.wheels:  # one wheel at a time: bounded memory for a long train
-        names = [n for n in WHEEL_ARRAYS if getattr(wheel, n) is not None]
+        names = [n for n in wanted if getattr(wheel, n) is not None and n not in LINEAR_CHANNELS]
         time, values = _decimated(result.time, [getattr(wheel, n) for n in names], rate)
-        wheels.append(dataclasses.replace(wheel, **dict(zip(names, values))))
+        kept = {n: (getattr(wheel, n)[::rate.factor].copy() if n in wanted and getattr(wheel, n) is not None
+                    else None) for n in WHEEL_ARRAYS if n not in names}
+        wheels.append(dataclasses.replace(wheel, **dict(zip(names, values)), **kept))
     bodies = dict(zip(result.bodies, _decimated(result.time, list(result.bodies.values()), rate)[1]))
     return dataclasses.replace(result, time=time, wheels=wheels, bodies=bodies)
 
@@ -104,13 +117,19 @@ def channel_columns(wheel, channels: list[str]) -> tuple[list[str], list[np.ndar
     return [CHANNELS[n][0] for n in names], [getattr(wheel, n) for n in names]
 
 
+def history_tables(view, scenario, folder: Path) -> list[tuple[Path, list[str], list[np.ndarray]]]:
+    """The ``time_history*.csv`` tables of ``view`` (path, columns, data), as
+    :func:`write_csv_histories` writes them."""
+    channels = scenario.output.channels_for(scenario.support)
+    tables = []
+    for i, wheel in enumerate(view.wheels):
+        columns, arrays = channel_columns(wheel, channels)
+        tables.append((folder / f"{history_stem(scenario, i, wheel)}.csv", ["time_s", *columns],
+                       [view.time, *arrays]))
+    return tables
+
+
 def write_csv_histories(view, scenario, folder: Path) -> list[Path]:
     """One ``time_history*.csv`` per wheel of ``view`` (the stored view of a result): ``time_s`` and
     the ``[output] channels``, numbers as ``%.10g``."""
-    channels = scenario.output.channels_for(scenario.support)
-    paths = []
-    for i, wheel in enumerate(view.wheels):
-        columns, arrays = channel_columns(wheel, channels)
-        paths.append(write_csv(folder / f"{history_stem(scenario, i, wheel)}.csv", ["time_s", *columns],
-                               [view.time, *arrays]))
-    return paths
+    return [write_csv(*table) for table in history_tables(view, scenario, folder)]

@@ -6,15 +6,20 @@ from pathlib import Path
 import numpy as np
 
 from railexu.bands import nominal_centre
-from railexu.export.figures import LABELS, band_levels_plot, level_floor_dB, plt, save_figure, shade_settling
+from railexu.export.figures import (LABELS, band_levels_plot, level_floor_dB, margins_layout, plot_trace, plt,
+                                    save_figure, shade_settling)
 from railexu.export.tables import write_csv
+
+
+def receiver_velocity_table(velocity, path: Path) -> tuple[Path, list[str], list[np.ndarray]]:
+    """The table of :func:`write_receiver_velocity` (path, columns, data)."""
+    shares = [f"wheel{i + 1}_m_s" for i in range(len(velocity.shares))]
+    return path, ["time_s", "rail_velocity_m_s", *shares], [velocity.time, velocity.velocity, *velocity.shares]
 
 
 def write_receiver_velocity(velocity, path: Path) -> Path:
     """receiver_velocity.csv: time_s, rail_velocity_m_s (upward), wheel1_m_s, wheel2_m_s, ..."""
-    shares = [f"wheel{i + 1}_m_s" for i in range(len(velocity.shares))]
-    return write_csv(path, ["time_s", "rail_velocity_m_s", *shares],
-                     [velocity.time, velocity.velocity, *velocity.shares])
+    return write_csv(*receiver_velocity_table(velocity, path))
 
 
 #: Columns of receiver_velocity.csv on a discrete track (the track's own sensors).
@@ -28,18 +33,23 @@ SLAB_RECEIVER_COLUMNS = ["time_s", "rail_velocity_m_s", "rail_displacement_m", "
                          "slab_velocity_m_s", "slab_displacement_m", "ground_force_per_length_N_m"]
 
 
+def track_receiver_table(receiver, path: Path) -> tuple[Path, list[str], list[np.ndarray]]:
+    """The table of :func:`write_track_receiver` (path, columns, data)."""
+    if receiver.ground_force_per_length is not None:
+        return (path, SLAB_RECEIVER_COLUMNS,
+                [receiver.time, receiver.velocity, receiver.displacement, receiver.acceleration,
+                 receiver.slab_velocity, receiver.slab_displacement, receiver.ground_force_per_length])
+    return (path, TRACK_RECEIVER_COLUMNS,
+            [receiver.time, receiver.velocity, receiver.displacement, receiver.acceleration,
+             receiver.sleeper_velocity, receiver.sleeper_displacement])
+
+
 def write_track_receiver(receiver, path: Path) -> Path:
     """receiver_velocity.csv of a discrete track: the rail's velocity, displacement and acceleration at
     the receiver and the nearest sleeper's velocity and displacement (upward; displacements from
     the track at rest under its own weight), every time step, as its sensors recorded them. On a
     floating slab (:data:`SLAB_RECEIVER_COLUMNS`): the slab under the receiver and the ground force per metre."""
-    if receiver.ground_force_per_length is not None:
-        return write_csv(path, SLAB_RECEIVER_COLUMNS,
-                         [receiver.time, receiver.velocity, receiver.displacement, receiver.acceleration,
-                          receiver.slab_velocity, receiver.slab_displacement, receiver.ground_force_per_length])
-    return write_csv(path, TRACK_RECEIVER_COLUMNS,
-                     [receiver.time, receiver.velocity, receiver.displacement, receiver.acceleration,
-                      receiver.sleeper_velocity, receiver.sleeper_displacement])
+    return write_csv(*track_receiver_table(receiver, path))
 
 
 def write_receiver_spectrum(spectrum: tuple[np.ndarray, np.ndarray], path: Path,
@@ -100,8 +110,8 @@ def receiver_velocity_figure(velocities: dict, path: Path | list[Path], passage=
     for i, (ax, (model, v)) in enumerate(zip(axes[0], velocities.items())):
         shade_settling(ax, settling_s, float(v.time[0]))
         _mark_passage(ax, passage, i == 0)
-        ax.plot(v.time, v.velocity * 1e3, lw=0.6)
-        ax.set_title(f"{LABELS.get(model, model)}, receiver at {v.receiver_position:g} m", fontsize=10)
+        plot_trace(ax, v.time, v.velocity * 1e3, lw=0.6)
+        ax.set_title(f"{LABELS.get(model, model)}, receiver at {v.receiver_position:g} m", fontsize=10, y=1.0)
         ax.set_xlabel("time (s)")
         ax.set_xlim(v.time[0], v.time[-1])
         ax.grid(alpha=0.3)
@@ -110,8 +120,8 @@ def receiver_velocity_figure(velocities: dict, path: Path | list[Path], passage=
         axes[0, 0].legend(fontsize=7, loc="lower left")
     if title:
         fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    return save_figure(fig, path)
+    margins_layout(fig, top_in=0.55 if title else 0.3)
+    return save_figure(fig, path, check_layout=True)
 
 
 def receiver_motion_figure(measures, passage, settling_s: float, model: str, path: Path | list[Path]) -> list[Path]:
@@ -125,21 +135,21 @@ def receiver_motion_figure(measures, passage, settling_s: float, model: str, pat
     for i, (ax, (key, label, scale, running)) in enumerate(zip(axes, panels)):
         shade_settling(ax, settling_s, float(t[0]))
         _mark_passage(ax, passage, i == 0)
-        ax.plot(t, measures.signals[key] * scale, lw=0.5, color="0.35", label=label.split(" (")[0])
+        plot_trace(ax, t, measures.signals[key] * scale, lw=0.5, color="0.35", label=label.split(" (")[0])
         if running:
             for suffix, style in (("fast", "-"), ("linear", "--")):
                 series = measures.running[f"{running}_{suffix}"]
                 name = ("running RMS 0.125 s fast" if suffix == "fast"
                         else f"running RMS {series.time_constant_s:g} s")
-                ax.plot(series.time_s, series.rms * scale, lw=1.1, ls=style, label=name)
+                plot_trace(ax, series.time_s, series.rms * scale, lw=1.1, ls=style, label=name)
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=6, loc="upper right", ncol=2)
     axes[0].set_title(f"receiver at {passage.receiver_position_m:g} m, {LABELS.get(model, model)}"
-                      if passage is not None else LABELS.get(model, model), fontsize=10)
+                      if passage is not None else LABELS.get(model, model), fontsize=10, y=1.0)
     axes[-1].set_xlabel("time (s)")
-    fig.tight_layout()
-    return save_figure(fig, path)
+    margins_layout(fig)
+    return save_figure(fig, path, check_layout=True)
 
 
 def receiver_spectrum_figure(spectra: dict, path: Path | list[Path]) -> list[Path]:
@@ -160,13 +170,13 @@ def receiver_spectrum_figure(spectra: dict, path: Path | list[Path]) -> list[Pat
         for model, s in spectra.items():
             band_levels_plot(ax, s[name].centre_Hz, s[name].level_dB, floor, label=LABELS.get(model, model))
         first = next(iter(spectra.values()))[name]
-        ax.set_title(f"{name} at the receiver, {first.start_s:.3g} .. {first.end_s:.3g} s", fontsize=10)
+        ax.set_title(f"{name} at the receiver, {first.start_s:.3g} .. {first.end_s:.3g} s", fontsize=10, y=1.0)
         ax.set_xlabel("one-third-octave band centre frequency (Hz)")
         ax.set_ylabel(f"{name} level ({unit})")
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=8)
-    fig.tight_layout()
-    return save_figure(fig, path)
+    margins_layout(fig, gap_in=0.9)
+    return save_figure(fig, path, check_layout=True)
 
 
 def write_ground_force_spectrum(spectrum, path: Path) -> Path:
