@@ -47,12 +47,11 @@ import exudyn as exu
 
 from railexu import interrupts
 from railexu.errors import ScenarioError
+from railexu.processes import JOBS_VARIABLE, worker_count
 from railexu.profiles.signal import ProfileSignal
 from railexu.scenario import Scenario, TwoDofTrack, train_of
 from railexu.vehicle import axle_offsets, first_axle_positions
 
-#: The environment variable that sets the number of worker processes for the vehicles of a train.
-JOBS_VARIABLE = "RAILEXU_JOBS"
 #: Below this many vehicle-steps (vehicles x time steps, about a second of solver time) the
 #: default is one process: forking and sending the results back would cost more than it saves.
 PARALLEL_MIN_VEHICLE_STEPS = 200_000
@@ -81,22 +80,7 @@ def jobs_for(vehicles: int, steps: int, jobs: int | None = None) -> int:
     ScenarioError
         ``RAILEXU_JOBS`` (or ``jobs``) is not a whole number >= 1.
     """
-    if jobs is None:
-        text = os.environ.get(JOBS_VARIABLE, "").strip()
-        if text:
-            try:
-                jobs = int(text)
-            except ValueError:
-                raise ScenarioError(f"environment variable {JOBS_VARIABLE}", text,
-                                    "a whole number >= 1 (worker processes for a train's vehicles)") from None
-        elif vehicles * steps >= PARALLEL_MIN_VEHICLE_STEPS:
-            jobs = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
-        else:
-            jobs = 1
-    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
-        raise ScenarioError(f"environment variable {JOBS_VARIABLE}", jobs,
-                            "a whole number >= 1 (worker processes for a train's vehicles)")
-    return max(1, min(jobs, vehicles))
+    return worker_count(jobs, vehicles * steps >= PARALLEL_MIN_VEHICLE_STEPS, vehicles)
 
 
 def train_system(scenario: Scenario) -> str:

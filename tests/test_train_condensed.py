@@ -121,6 +121,20 @@ def test_a_train_in_two_processes_equals_the_serial_run_bit_for_bit(default_data
         np.testing.assert_array_equal(parallel.bodies[name], history, err_msg=name)
 
 
+def _jobs_in_a_pool_worker(_):
+    return jobs_for(8, 10**9, jobs=2)
+
+
+def test_inside_a_pool_worker_a_train_is_solved_in_that_process():
+    # a parallel sweep's case runs in a daemonic pool worker, which may not start processes of
+    # its own: there the vehicles (and a run's tables) stay in the worker, whatever is asked
+    import multiprocessing
+
+    with multiprocessing.get_context("fork").Pool(1) as pool:
+        assert pool.map(_jobs_in_a_pool_worker, [0]) == [1]
+    assert jobs_for(8, 10**9, jobs=2) == 2  # outside a pool the same request gives 2
+
+
 def shared_folders() -> set[str]:
     """The workers' shared result folders there are now."""
     return {name for name in os.listdir(shared_root()) if name.startswith(SHARED_PREFIX)}

@@ -26,7 +26,6 @@ after the last worker has stopped writing: never a half-written results folder.
 from __future__ import annotations
 
 import multiprocessing
-import os
 import pickle
 from pathlib import Path
 from typing import Any, Callable, Sequence
@@ -34,11 +33,9 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from railexu import interrupts
-from railexu.errors import ScenarioError
+from railexu.processes import worker_count
 from railexu.export.tables import write_csv
 
-#: The environment variable that sets the number of processes (shared with a train's vehicles).
-JOBS_VARIABLE = "RAILEXU_JOBS"
 #: Below this many numbers (about 0.7 s of formatting) the tables are written by this process alone.
 PARALLEL_MIN_NUMBERS = 2_000_000
 
@@ -62,25 +59,7 @@ def table_jobs(tables: Sequence[Table], jobs: int | None = None) -> int:
     ScenarioError
         ``RAILEXU_JOBS`` (or ``jobs``) is not a whole number >= 1.
     """
-    if jobs is None:
-        text = os.environ.get(JOBS_VARIABLE, "").strip()
-        if text:
-            try:
-                jobs = int(text)
-            except ValueError:
-                jobs = None
-            if jobs is None or jobs < 1:
-                raise ScenarioError(f"environment variable {JOBS_VARIABLE}", text,
-                                    "a whole number >= 1 (worker processes)")
-        elif sum(table_numbers(t) for t in tables) >= PARALLEL_MIN_NUMBERS:
-            jobs = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
-        else:
-            jobs = 1
-    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
-        raise ScenarioError(f"environment variable {JOBS_VARIABLE}", jobs, "a whole number >= 1 (worker processes)")
-    if multiprocessing.current_process().daemon or "fork" not in multiprocessing.get_all_start_methods():
-        return 1  # a pool's worker (a sweep's case) may not start processes; no fork (Windows)
-    return max(1, min(jobs, len(tables)))
+    return worker_count(jobs, sum(table_numbers(t) for t in tables) >= PARALLEL_MIN_NUMBERS, len(tables))
 
 
 def write_tables(tables: Sequence[Table], alongside: Callable[[], Any] | None = None,

@@ -1,0 +1,65 @@
+"""How many worker processes railexu may start: one rule for a train's vehicles
+(:mod:`railexu.vehicles_apart`) and for a run's large tables (:mod:`railexu.export.parallel_tables`).
+
+- ``RAILEXU_JOBS`` (a whole number >= 1), when set, is the number asked for; else the caller's own
+  default (the processors this process may use when the work is large enough to be worth a
+  process, else 1);
+- inside a pool's worker (e.g. one case of a parallel sweep: a daemonic process, which may not
+  have children) and where there is no ``fork`` start method (Windows) it is always 1.
+"""
+from __future__ import annotations
+
+import multiprocessing
+import os
+
+from railexu.errors import ScenarioError
+
+#: The environment variable that sets the number of worker processes.
+JOBS_VARIABLE = "RAILEXU_JOBS"
+
+
+def processors() -> int:
+    """The processors this process may use."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+
+
+def may_start_processes() -> bool:
+    """False inside a daemonic process (a pool's worker) or without the ``fork`` start method."""
+    return not multiprocessing.current_process().daemon and "fork" in multiprocessing.get_all_start_methods()
+
+
+def worker_count(jobs: int | None, large: bool, most: int) -> int:
+    """The number of worker processes for a piece of work.
+
+    Parameters
+    ----------
+    jobs : int, optional
+        Asked for by the caller; default ``RAILEXU_JOBS``, else :func:`processors` when ``large``,
+        else 1.
+    large : bool
+        Whether the work is worth more than one process by default.
+    most : int
+        Never more than this (the vehicles, the tables).
+
+    Raises
+    ------
+    ScenarioError
+        ``RAILEXU_JOBS`` (or ``jobs``) is not a whole number >= 1.
+    """
+    if jobs is None:
+        text = os.environ.get(JOBS_VARIABLE, "").strip()
+        if text:
+            try:
+                jobs = int(text)
+            except ValueError:
+                jobs = text  # refused below, as written
+        else:
+            jobs = processors() if large else 1
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ScenarioError(f"environment variable {JOBS_VARIABLE}", jobs, "a whole number >= 1 (worker processes)")
+    if not may_start_processes():
+        return 1
+    return max(1, min(jobs, most))
+
+
+__all__ = ["JOBS_VARIABLE", "may_start_processes", "processors", "worker_count"]
