@@ -45,7 +45,8 @@ SPEED_KMH = 100.0
 LEAD_IN = 15.0  # m before the receiver at t = 0, and past it at the end
 
 
-def scenario(coaches: int, duration: float | None, step: float):
+def scenario(coaches: int, duration: float | None, step: float, output_format: str = "csv",
+             newton_tolerance: float | None = None):
     """The benchmark scenario (see the module docstring); duration None: the whole passage."""
     with open(default_scenario_path(), "rb") as f:
         data = copy.deepcopy(tomllib.load(f))
@@ -59,6 +60,9 @@ def scenario(coaches: int, duration: float | None, step: float):
     data["receiver"] = {"position": 0.0}
     data["solver"]["step"] = step
     data["solver"]["duration"] = 1.0
+    if newton_tolerance is not None:
+        data["solver"]["newton_tolerance"] = newton_tolerance
+    data["output"] = {"format": output_format}
     probe = parse_scenario(data, base=default_scenario_path().parent)
     if duration is None:
         last = min(float(p.min()) for p in axle_positions(train_of(probe)))
@@ -74,6 +78,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--step", type=float, default=1e-5, help="s")
     parser.add_argument("--out", help="results folder (default: a temporary one, removed)")
     parser.add_argument("--jobs", type=int, default=None, help="worker processes (default: RAILEXU_JOBS or the CPUs)")
+    parser.add_argument("--format", choices=["csv", "hdf5"], default="csv", help="[output] format")
+    parser.add_argument("--newton-tolerance", type=float, default=None,
+                        help="[solver] newton_tolerance (default: railexu's, 1e-5)")
     parser.add_argument("--reference", type=float, default=0.2,
                         help="s of simulated time of the same-run references (0: none)")
     args = parser.parse_args(argv)
@@ -81,12 +88,13 @@ def main(argv: list[str] | None = None) -> None:
     from railexu.export.run import write_run
     from railexu.runner import run_scenario
 
-    s = scenario(args.coaches, args.duration, args.step)
+    s = scenario(args.coaches, args.duration, args.step, args.format, args.newton_tolerance)
     if args.jobs is not None:
         os.environ["RAILEXU_JOBS"] = str(args.jobs)
     wheels = s.train.axles
     print(f"{args.coaches} coaches, {wheels} wheels, {s.solver.duration:.2f} s at {s.solver.step:g} s "
-          f"({s.solver.number_of_steps:,} steps)", flush=True)
+          f"({s.solver.number_of_steps:,} steps), newton_tolerance {s.solver.newton_tolerance:g}, "
+          f"histories as {s.output.format}", flush=True)
     start = time.perf_counter()
     outcome = run_scenario(s)  # what `railexu run` does before it writes: fit, solve, receiver, analysis
     clock = dict(outcome.stage_seconds)
@@ -97,7 +105,7 @@ def main(argv: list[str] | None = None) -> None:
     start = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         write_run(outcome, Path(args.out) if args.out else Path(tmp) / "run")
-    clock["exports (write_run: CSV, JSON, figures)"] = time.perf_counter() - start
+    clock[f"exports (write_run: {s.output.format}, JSON, figures)"] = time.perf_counter() - start
 
     total = sum(clock.values())
     for name, seconds in clock.items():

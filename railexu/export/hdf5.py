@@ -24,8 +24,10 @@ and what it is in ``long_name``, as the CF conventions name them)::
 MATLAB reads it with ``h5read(file, "/nonlinear/wheel1/contact_force")`` and ``h5readatt``;
 Python with h5py, pandas via ``pd.DataFrame({k: g[k][:] for k in g})``, xarray through h5netcdf
 (``xr.open_dataset(file, group="nonlinear/wheel1", engine="h5netcdf")``: the time is a netCDF-style
-dimension scale, so it is the coordinate). Compressed with shuffle + gzip level 1 (deflate, which
-every HDF5 reader has).
+dimension scale, so it is the coordinate). Not compressed: the histories are noise-like doubles,
+which shuffle + deflate (level 1) shrank by only a fifth (a train's 440 MB to 353 MB) at 9 s of
+writing, half the cost of the train's solver per core; ``h5repack -f GZIP=1`` compresses a file
+afterwards for whoever wants it.
 """
 from __future__ import annotations
 
@@ -37,11 +39,6 @@ import numpy as np
 
 from railexu.scenario.output import CHANNELS
 
-#: Dataset options: byte shuffle + deflate level 1 (every HDF5 build reads deflate; level 1 keeps
-#: the writing far cheaper than the solve).
-_COMPRESSION = {"compression": "gzip", "compression_opts": 1, "shuffle": True}
-
-
 def wheel_group(scenario, index: int, wheel) -> str:
     """The group of wheel ``index``: ``wheel1``, ``wheel2``, ... in the paper's case,
     ``vehicle1_axle2`` (its label) for a ``[train]``."""
@@ -52,7 +49,7 @@ def wheel_group(scenario, index: int, wheel) -> str:
 
 def _dataset(group, name: str, data: np.ndarray, units: str, long_name: str, scale=None):
     data = np.asarray(data, dtype=float)
-    ds = group.create_dataset(name, data=data, **(_COMPRESSION if data.size > 1 else {}))
+    ds = group.create_dataset(name, data=data)
     ds.attrs["units"] = units
     ds.attrs["long_name"] = long_name
     if scale is not None:

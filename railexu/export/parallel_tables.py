@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import multiprocessing
 import pickle
+from functools import partial
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
@@ -41,6 +42,10 @@ PARALLEL_MIN_NUMBERS = 2_000_000
 
 #: A table to write: its path, column names and equal-length columns.
 Table = tuple[Path, Sequence[str], Sequence[np.ndarray]]
+#: Any other file to write: its weight (numbers, comparable with a table's) and what writes it.
+Task = tuple[int, Callable[[], Any]]
+#: The weight of a figure among the tables: about the cost of formatting 300,000 numbers (0.1 s).
+FIGURE_WEIGHT = 300_000
 
 _shared: dict[str, Any] = {}  # what the forked workers inherit: the tables and the shared counter
 
@@ -63,8 +68,9 @@ def table_jobs(tables: Sequence[Table], jobs: int | None = None) -> int:
 
 
 def write_tables(tables: Sequence[Table], alongside: Callable[[], Any] | None = None,
-                 jobs: int | None = None) -> Any:
-    """Write every table with :func:`railexu.export.tables.write_csv`, in ``jobs`` processes.
+                 jobs: int | None = None, tasks: Sequence[Task] = ()) -> Any:
+    """Write every table with :func:`railexu.export.tables.write_csv`, and run every task (a
+    figure, an HDF5 file: any other file of the run), in ``jobs`` processes.
 
     Parameters
     ----------
@@ -73,19 +79,22 @@ def write_tables(tables: Sequence[Table], alongside: Callable[[], Any] | None = 
     alongside : callable, optional
         Run by this process while the workers write (then it writes tables too).
     jobs : int, optional
-        Processes, this one included (see :func:`table_jobs`).
+        Processes, this one included (see :func:`table_jobs`; the tasks' weights count as numbers).
+    tasks : sequence of (weight, callable)
+        Further files to write, taken as the tables are, heaviest first.
 
     Returns
     -------
     Any
         What ``alongside`` returned (None without it).
     """
-    order = sorted(tables, key=table_numbers, reverse=True)  # largest first: the processes end together
-    jobs = table_jobs(order, jobs)
+    work = [(table_numbers(t), partial(write_csv, *t)) for t in tables] + list(tasks)
+    order = [run for _, run in sorted(work, key=lambda w: w[0], reverse=True)]  # largest first: all end together
+    jobs = worker_count(jobs, sum(w for w, _ in work) >= PARALLEL_MIN_NUMBERS, len(work))
     if jobs == 1:
         done = alongside() if alongside is not None else None
-        for path, columns, data in order:
-            write_csv(path, columns, data)
+        for run in order:
+            run()
         return done
     context = multiprocessing.get_context("fork")
     _shared.update(tables=order, counter=context.Value("i", 0))
@@ -119,8 +128,7 @@ def _write_claimed() -> None:
                 counter.value = index + 1
             if index >= len(tables):
                 return
-            path, columns, data = tables[index]
-            write_csv(path, columns, data)
+            tables[index]()
     except Exception:
         with counter.get_lock():  # the others take no further table
             counter.value = len(tables)

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+from functools import partial
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
@@ -11,7 +12,7 @@ from railexu.export.folder import atomic_folder
 from railexu.export.force_spectra import force_spectrum_figure, write_force_psd, write_force_spectrum
 from railexu.export.histories import StoredRate, history_stem, history_tables, stored_rate, stored_view
 from railexu.export.metadata import run_metadata, versions
-from railexu.export.parallel_tables import write_tables
+from railexu.export.parallel_tables import FIGURE_WEIGHT, write_tables
 from railexu.export.receiver import (receiver_motion_figure, receiver_spectrum_figure, receiver_velocity_figure,
                                      receiver_velocity_table, track_receiver_table, write_ground_force_spectrum,
                                      write_insertion_loss, write_receiver_motion, write_receiver_psd,
@@ -22,6 +23,27 @@ from railexu.post.run_analysis import spectra_summary
 
 #: The HDF5 file of a run with ``[output] format = "hdf5"`` (at the top of its folder).
 HDF5_NAME = "histories.h5"
+
+
+class Figures:
+    """Where a run's figures are drawn: at once (``queue`` None, the default everywhere but
+    :func:`write_run`) or queued as tasks that :func:`write_run` shares among its processes with
+    the large tables (:func:`railexu.export.parallel_tables.write_tables`)."""
+
+    def __init__(self, queue: list | None = None):
+        self.queue = queue
+
+    def draw(self, function, *args, **kwargs) -> list[Path]:
+        """``function(*args, **kwargs)`` (a figure function whose ``path`` is its last positional
+        argument or the ``path`` keyword) now, or queued; the paths it writes."""
+        if self.queue is None:
+            return function(*args, **kwargs)
+        self.queue.append((FIGURE_WEIGHT, partial(function, *args, **kwargs)))
+        path = kwargs.get("path", args[-1] if args else None)
+        return list(path) if isinstance(path, list) else [path]
+
+
+_AT_ONCE = Figures()
 
 
 def summary(outcome, model: str) -> dict[str, Any]:
@@ -127,13 +149,15 @@ def large_tables(outcome, model: str, folder: Path, view) -> list:
     return tables
 
 
-def write_model_folder(outcome, model: str, folder: Path, view=None, *, tables_apart: bool = False) -> list[Path]:
+def write_model_folder(outcome, model: str, folder: Path, view=None, *, tables_apart: bool = False,
+                       figures: Figures = _AT_ONCE) -> list[Path]:
     """One contact model's files: summary.json, contact_force.png, with ``[output] format = "csv"``
     time_history.csv (+ one per further wheel), and with a receiver receiver_spectrum.csv/.png
     (and receiver_velocity.csv in CSV format). ``view``: the result at the stored rate
     (:func:`railexu.export.histories.stored_view`; made here when not given): the stored histories
     and the figures come from it, summary.json from the full-rate result. ``tables_apart``: the
-    :func:`large_tables` are written by the caller (their paths are still returned)."""
+    :func:`large_tables` are written by the caller (their paths are still returned); ``figures``:
+    where the figures are drawn (:class:`Figures`; default at once)."""
     result = outcome.results[model]
     draw = outcome.scenario.output.figures
     rate = stored_rate(result, outcome.scenario.output)
@@ -145,16 +169,16 @@ def write_model_folder(outcome, model: str, folder: Path, view=None, *, tables_a
         for table in tables:
             write_csv(*table)
     if result.bodies and draw:
-        paths += bodies_figure(view, folder / "bodies.png")
+        paths += figures.draw(bodies_figure, view, folder / "bodies.png")
     paths.append(write_summary_json(folder / "summary.json", summary(outcome, model)))
     analysis = outcome.analysis.get(model)
     settling = analysis.settling.time_s if analysis is not None else None
     if draw:
-        paths += contact_force_figure({model: view}, folder / "contact_force.png", settling_s=settling)
+        paths += figures.draw(contact_force_figure, {model: view}, folder / "contact_force.png", settling_s=settling)
         if len(result.wheels) > 1:
-            paths += wheel_forces_figure(view, folder / "contact_force_wheels.png")
+            paths += figures.draw(wheel_forces_figure, view, folder / "contact_force_wheels.png")
     if analysis is not None:
-        paths += _analysis_files(analysis, model, folder, draw)
+        paths += _analysis_files(analysis, model, folder, draw, figures)
     if model in outcome.ground_spectra:
         paths.append(write_ground_force_spectrum(outcome.ground_spectra[model], folder / "ground_force_spectrum.csv"))
     if outcome.insertion_loss is not None:
@@ -193,7 +217,8 @@ def write_hdf5(outcome, views: dict[str, Any], path: Path) -> Path:
     return write_histories_hdf5(path, outcome.scenario, views, outcome.receiver, attributes)
 
 
-def _analysis_files(analysis, model: str, folder: Path, draw: bool = True) -> list[Path]:
+def _analysis_files(analysis, model: str, folder: Path, draw: bool = True,
+                    figures: Figures = _AT_ONCE) -> list[Path]:
     """The spectra (contact force per wheel; with a receiver, its velocity and acceleration) as
     CSV and (with ``draw``) figures, and the receiver's motion with its running RMS values."""
     from railexu.defaults import defaults
@@ -202,7 +227,7 @@ def _analysis_files(analysis, model: str, folder: Path, draw: bool = True) -> li
     paths = [write_force_spectrum(analysis.forces, folder / "contact_force_spectrum.csv"),
              write_force_psd(analysis.forces, folder / "contact_force_psd.csv", top)]
     if draw:
-        paths += force_spectrum_figure(analysis.forces, model, folder / "contact_force_spectrum.png")
+        paths += figures.draw(force_spectrum_figure, analysis.forces, model, folder / "contact_force_spectrum.png")
     receiver = analysis.receiver
     if receiver is not None:
         velocity, acceleration = receiver.spectra["velocity"], receiver.spectra["acceleration"]
@@ -212,9 +237,9 @@ def _analysis_files(analysis, model: str, folder: Path, draw: bool = True) -> li
         paths.append(write_receiver_motion(receiver, folder / "receiver_motion.csv"))
         if not draw:
             return paths
-        paths += receiver_spectrum_figure({model: receiver.spectra}, folder / "receiver_spectrum.png")
-        paths += receiver_motion_figure(receiver, analysis.passage, analysis.settling.time_s, model,
-                                        folder / "receiver_motion.png")
+        paths += figures.draw(receiver_spectrum_figure, {model: receiver.spectra}, folder / "receiver_spectrum.png")
+        paths += figures.draw(receiver_motion_figure, receiver, analysis.passage, analysis.settling.time_s, model,
+                              folder / "receiver_motion.png")
     return paths
 
 
@@ -241,37 +266,43 @@ def write_run(outcome, out_dir: str | Path, *, overwrite: bool = False) -> Path:
     """
     with atomic_folder(out_dir, "run", overwrite=overwrite) as work:
         views = stored_views(outcome)
-        if outcome.scenario.output.format == "hdf5":
-            write_hdf5(outcome, views, work / HDF5_NAME)
         models = list(outcome.results)
         folders = {m: work if len(models) == 1 else work / m for m in models}
         tables = []
         for model in models:
             folders[model].mkdir(parents=True, exist_ok=True)
             tables += large_tables(outcome, model, folders[model], views[model])
-        # the large tables in worker processes (a train's), while this one draws and writes the rest
-        write_tables(tables, alongside=lambda: _write_the_rest(outcome, work, views, folders))
+        tasks: list = []
+        if outcome.scenario.output.format == "hdf5":  # one file: one task, weighed as a tenth of its numbers as text
+            numbers = sum(v.time.size * (len(v.wheels) * 8 + len(v.bodies)) for v in views.values())
+            tasks.append((numbers // 10, partial(write_hdf5, outcome, views, work / HDF5_NAME)))
+        # the large tables, the HDF5 file and the figures shared by worker processes (a train's),
+        # while this one first writes the small files
+        _write_the_rest(outcome, work, views, folders, Figures(tasks))
+        write_tables(tables, tasks=tasks)
     return Path(os.path.abspath(out_dir))
 
 
-def _write_the_rest(outcome, work: Path, views: dict[str, Any], folders: dict[str, Path]) -> None:
-    """Everything of :func:`write_run` but the large tables: figures, summaries, spectra, track fit."""
+def _write_the_rest(outcome, work: Path, views: dict[str, Any], folders: dict[str, Path],
+                    figures: Figures = _AT_ONCE) -> None:
+    """Everything of :func:`write_run` but the large tables and the HDF5 file: summaries, spectra,
+    track fit, and the figures (drawn where ``figures`` says)."""
     models = list(outcome.results)
     draw = outcome.scenario.output.figures
     for model in models:
-        write_model_folder(outcome, model, folders[model], views[model], tables_apart=True)
+        write_model_folder(outcome, model, folders[model], views[model], tables_apart=True, figures=figures)
     if len(models) == 1:
         if outcome.receiver and draw:
-            receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png", passage=_passage(outcome),
-                                     settling_s=_settling(outcome))
+            figures.draw(receiver_velocity_figure, outcome.receiver, work / "receiver_velocity.png",
+                         passage=_passage(outcome), settling_s=_settling(outcome))
     else:
         if draw:
-            contact_force_figure(views, work / "contact_force.png", settling_s=_settling(outcome))
+            figures.draw(contact_force_figure, views, work / "contact_force.png", settling_s=_settling(outcome))
         if outcome.receiver and draw:
-            receiver_velocity_figure(outcome.receiver, work / "receiver_velocity.png", passage=_passage(outcome),
-                                     settling_s=_settling(outcome))
-            receiver_spectrum_figure({m: a.receiver.spectra for m, a in outcome.analysis.items()},
-                                     work / "receiver_spectrum.png")
+            figures.draw(receiver_velocity_figure, outcome.receiver, work / "receiver_velocity.png",
+                         passage=_passage(outcome), settling_s=_settling(outcome))
+            figures.draw(receiver_spectrum_figure, {m: a.receiver.spectra for m, a in outcome.analysis.items()},
+                         work / "receiver_spectrum.png")
         write_summary_json(work / "summary.json", {"contact_models": models,
                                                    **{m: with_units(outcome.metrics(m)) for m in models},
                                                    "versions": versions(),
