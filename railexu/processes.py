@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+from typing import Any, Callable, Sequence
 
 from railexu.errors import ScenarioError
 
@@ -62,4 +63,47 @@ def worker_count(jobs: int | None, large: bool, most: int) -> int:
     return max(1, min(jobs, most))
 
 
-__all__ = ["JOBS_VARIABLE", "may_start_processes", "processors", "worker_count"]
+_work: dict[str, Any] = {}  # what forked workers of :func:`map_forked` inherit
+
+
+def map_forked(function: Callable[[Any], Any], items: Sequence[Any], jobs: int) -> list[Any]:
+    """``[function(item) for item in items]``, the items shared among ``jobs`` processes: this one
+    and ``jobs - 1`` forked workers (which inherit ``function`` and ``items``; only the results
+    travel, pickled). Interrupts as for a train's vehicles (:mod:`railexu.interrupts`): the handlers
+    are installed before the fork, an interrupt or an error terminates the workers and waits for
+    them before it goes on."""
+    from railexu import interrupts
+
+    if jobs <= 1 or len(items) <= 1:
+        return [function(item) for item in items]
+    context = multiprocessing.get_context("fork")
+    _work.update(function=function, items=list(items))
+    try:
+        with interrupts.handled():
+            pool = context.Pool(jobs - 1)
+            try:
+                pending = pool.map_async(_call_in_worker, range(1, len(items)), chunksize=1)
+                first = function(items[0])
+                results = [first, *pending.get()]
+                pool.close()
+            except BaseException:
+                pool.terminate()
+                raise
+            finally:
+                pool.join()
+    finally:
+        _work.clear()
+    return results
+
+
+def _call_in_worker(index: int) -> Any:
+    """One item of :func:`map_forked` in a worker: a SIGTERM from the master makes it leave quietly."""
+    from railexu import interrupts
+
+    try:
+        return _work["function"](_work["items"][index])
+    except interrupts.Interrupted as exc:
+        raise SystemExit(exc.exit_status) from None
+
+
+__all__ = ["JOBS_VARIABLE", "map_forked", "may_start_processes", "processors", "worker_count"]

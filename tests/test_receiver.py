@@ -113,3 +113,22 @@ def test_track_command_on_a_two_dof_track_is_a_user_error(tmp_path):
     done = subprocess.run([sys.executable, "-m", "railexu", "track", str(MODELS / "harmonic.toml"),
                            "--out", str(tmp_path / "t")], capture_output=True, text=True, timeout=60)
     assert done.returncode == 2 and "[track] model" in done.stderr
+
+
+def test_the_wheels_convolved_in_two_processes_give_the_serial_receiver_velocity():
+    # a train's wheels are convolved in groups in parallel processes: every share and the sum as
+    # in one process (1e-12 of the peak: a group's hysteretic part may be extended to its own
+    # slowest wheel, an FFT of another length; measured 0 here)
+    from railexu.post.receiver import receiver_response, track_kernel
+    from railexu.simulation import simulate
+
+    scenario = continuous(duration=0.3, wheelsets=4, wheelbase=2.5)
+    result = simulate(scenario, "nonlinear")
+    kernel = track_kernel(scenario.continuous_track)
+    serial = receiver_response(result, scenario.receiver.position, kernel, jobs=1)
+    parallel = receiver_response(result, scenario.receiver.position, kernel, jobs=2)
+    peak = np.abs(serial.velocity).max()
+    assert parallel.shares.shape == serial.shares.shape == (4, serial.time.size)
+    np.testing.assert_array_equal(parallel.time, serial.time)
+    assert np.abs(parallel.shares - serial.shares).max() <= 1e-12 * peak
+    assert np.abs(parallel.velocity - serial.velocity).max() <= 1e-12 * peak

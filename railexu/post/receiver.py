@@ -25,12 +25,36 @@ def track_kernel(track: ContinuousTrack) -> CrossImpulseResponse:
                                   length=defaults["post.kernel_length"])
 
 
+#: From this many wheel-samples (wheels x time steps: a train's passage, a few seconds of
+#: convolution) the wheels are convolved in parallel processes (:func:`receiver_response`).
+PARALLEL_MIN_WHEEL_SAMPLES = 4_000_000
+
+
 def receiver_response(result, receiver_position: float, kernel: CrossImpulseResponse,
-                      output_step: float = defaults["post.receiver_output_step"]) -> ReceiverVelocity:
-    """Rail velocity at ``receiver_position`` (m) during the run ``result`` (a Result)."""
+                      output_step: float = defaults["post.receiver_output_step"],
+                      jobs: int | None = None) -> ReceiverVelocity:
+    """Rail velocity at ``receiver_position`` (m) during the run ``result`` (a Result).
+
+    Each wheel's share is its own convolution: with many wheel-samples (at least
+    :data:`PARALLEL_MIN_WHEEL_SAMPLES`) the wheels are split in ``jobs`` consecutive groups
+    convolved in parallel processes (``jobs``: default ``RAILEXU_JOBS`` or the processors, see
+    :func:`railexu.processes.worker_count`), and the velocity is the sum of the shares as in one
+    process (the same numbers to rounding: a group's hysteretic part is extended to its own
+    slowest wheel).
+    """
+    from railexu.processes import map_forked, worker_count
+
     forces = np.array([w.contact_force for w in result.wheels])
     positions = np.array([w.position for w in result.wheels])
-    return receiver_velocity(result.time, forces, positions, receiver_position, kernel, output_step)
+    jobs = worker_count(jobs, forces.size >= PARALLEL_MIN_WHEEL_SAMPLES, forces.shape[0])
+    if jobs == 1:
+        return receiver_velocity(result.time, forces, positions, receiver_position, kernel, output_step)
+    groups = np.array_split(np.arange(forces.shape[0]), jobs)
+    parts = map_forked(lambda rows: receiver_velocity(result.time, forces[rows], positions[rows], receiver_position,
+                                                      kernel, output_step), groups, jobs)
+    shares = np.concatenate([part.shares for part in parts])
+    return ReceiverVelocity(time=parts[0].time, velocity=shares.sum(axis=0), shares=shares,
+                            receiver_position=parts[0].receiver_position, info=parts[0].info)
 
 
 def spectrum_range(duration: float, kernel: CrossImpulseResponse) -> tuple[float, float]:
