@@ -17,6 +17,9 @@ from railexu.errors import ScenarioError
 
 #: The environment variable that sets the number of worker processes.
 JOBS_VARIABLE = "RAILEXU_JOBS"
+#: From this many wheel-samples (wheels x samples: a train's passage) a run's per-wheel
+#: post-processing (the receiver convolution, the force spectra) is shared among processes.
+PARALLEL_MIN_WHEEL_SAMPLES = 4_000_000
 
 
 def processors() -> int:
@@ -106,4 +109,4 @@ def _call_in_worker(index: int) -> Any:
         raise SystemExit(exc.exit_status) from None
 
 
-__all__ = ["JOBS_VARIABLE", "map_forked", "may_start_processes", "processors", "worker_count"]
+__all__ = ["JOBS_VARIABLE", "PARALLEL_MIN_WHEEL_SAMPLES", "map_forked", "may_start_processes", "processors", "worker_count"]

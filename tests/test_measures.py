@@ -79,3 +79,25 @@ def test_given_displacement_and_acceleration_are_used_as_they_are():
                           acceleration_m_s2=np.full(time.size, 3.0))
     assert m.numbers["rms_displacement"].value == pytest.approx(2e-6, rel=1e-12)
     assert m.numbers["max_abs_acceleration"].value == 3.0
+
+
+def test_a_trains_force_measures_in_two_processes_equal_those_of_one(monkeypatch):
+    # from PARALLEL_MIN_WHEEL_SAMPLES wheel-samples the wheels are measured in groups in parallel
+    # processes: every number, spectrum and PSD line as in one process, bit for bit (each is its
+    # wheel's own computation)
+    from railexu.processes import PARALLEL_MIN_WHEEL_SAMPLES, worker_count
+
+    rng = np.random.default_rng(3)
+    wheels, n = 6, PARALLEL_MIN_WHEEL_SAMPLES // 6 + 1
+    time = np.arange(n) * 1e-5
+    forces = 5e4 + 2e3 * rng.standard_normal((wheels, n))
+    monkeypatch.setenv("RAILEXU_JOBS", "2")
+    assert worker_count(None, True, wheels) == 2
+    parallel = force_measures(time, forces, 0.01)
+    monkeypatch.setenv("RAILEXU_JOBS", "1")
+    serial = force_measures(time, forces, 0.01)
+    assert parallel.per_wheel == serial.per_wheel
+    for a, b in zip(parallel.spectra, serial.spectra, strict=True):
+        np.testing.assert_array_equal(a.level_dB, b.level_dB)
+    np.testing.assert_array_equal(parallel.psd.psd, serial.psd.psd)
+    assert parallel.psd.psd.shape == (wheels, serial.psd.frequency_Hz.size)

@@ -253,18 +253,30 @@ def force_measures(time_s: np.ndarray, contact_force_N: np.ndarray, settling_tim
     -------
     ForceMeasures
     """
+    from railexu.processes import PARALLEL_MIN_WHEEL_SAMPLES, map_forked, worker_count
+
     force = np.atleast_2d(np.asarray(contact_force_N, dtype=float))
     labels = labels or [f"wheel {i + 1}" for i in range(force.shape[0])]
     analysed = window_signal(time_s, force, settling_time_s)
     reference = reference_value("force")
-    per_wheel, spectra = [], []
-    for row in analysed.values:
-        i_max = int(np.argmax(row))
-        per_wheel.append({"max_contact_force": Measured(float(row[i_max]), "N"),
-                          "time_of_max_contact_force": Measured(float(analysed.time_s[i_max]), "s"),
-                          "min_contact_force": Measured(float(np.min(row)), "N"),
-                          "mean_contact_force": Measured(float(np.mean(row)), "N"),
-                          "dynamic_rms_contact_force": Measured(float(np.std(row)), "N")})
-        spectra.append(third_octave_spectrum(analysed.time_s, row, reference, "N", high_Hz=max_frequency_Hz))
-    return ForceMeasures(analysed=analysed, per_wheel=per_wheel, spectra=spectra,
-                         psd=power_spectral_density(analysed.time_s, analysed.values, "N"), labels=labels)
+
+    def wheels(rows: np.ndarray) -> tuple[list, list, PowerSpectralDensity]:
+        per_wheel, spectra = [], []
+        for row in analysed.values[rows]:
+            i_max = int(np.argmax(row))
+            per_wheel.append({"max_contact_force": Measured(float(row[i_max]), "N"),
+                              "time_of_max_contact_force": Measured(float(analysed.time_s[i_max]), "s"),
+                              "min_contact_force": Measured(float(np.min(row)), "N"),
+                              "mean_contact_force": Measured(float(np.mean(row)), "N"),
+                              "dynamic_rms_contact_force": Measured(float(np.std(row)), "N")})
+            spectra.append(third_octave_spectrum(analysed.time_s, row, reference, "N", high_Hz=max_frequency_Hz))
+        return per_wheel, spectra, power_spectral_density(analysed.time_s, analysed.values[rows], "N")
+
+    # each wheel's measures are its own: a train's wheels in consecutive groups in parallel processes
+    jobs = worker_count(None, analysed.values.size >= PARALLEL_MIN_WHEEL_SAMPLES, analysed.values.shape[0])
+    parts = map_forked(wheels, np.array_split(np.arange(analysed.values.shape[0]), jobs), jobs)
+    psd = parts[0][2]
+    psd = PowerSpectralDensity(frequency_Hz=psd.frequency_Hz, psd=np.concatenate([p[2].psd for p in parts]),
+                               unit=psd.unit, segment_duration_s=psd.segment_duration_s, segments=psd.segments)
+    return ForceMeasures(analysed=analysed, per_wheel=[w for p in parts for w in p[0]],
+                         spectra=[x for p in parts for x in p[1]], psd=psd, labels=labels)

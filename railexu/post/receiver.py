@@ -25,24 +25,19 @@ def track_kernel(track: ContinuousTrack) -> CrossImpulseResponse:
                                   length=defaults["post.kernel_length"])
 
 
-#: From this many wheel-samples (wheels x time steps: a train's passage, a few seconds of
-#: convolution) the wheels are convolved in parallel processes (:func:`receiver_response`).
-PARALLEL_MIN_WHEEL_SAMPLES = 4_000_000
-
-
 def receiver_response(result, receiver_position: float, kernel: CrossImpulseResponse,
                       output_step: float = defaults["post.receiver_output_step"],
                       jobs: int | None = None) -> ReceiverVelocity:
     """Rail velocity at ``receiver_position`` (m) during the run ``result`` (a Result).
 
     Each wheel's share is its own convolution: with many wheel-samples (at least
-    :data:`PARALLEL_MIN_WHEEL_SAMPLES`) the wheels are split in ``jobs`` consecutive groups
+    :data:`railexu.processes.PARALLEL_MIN_WHEEL_SAMPLES`) the wheels are split in ``jobs`` consecutive groups
     convolved in parallel processes (``jobs``: default ``RAILEXU_JOBS`` or the processors, see
     :func:`railexu.processes.worker_count`), and the velocity is the sum of the shares as in one
     process (the same numbers to rounding: a group's hysteretic part is extended to its own
     slowest wheel).
     """
-    from railexu.processes import map_forked, worker_count
+    from railexu.processes import PARALLEL_MIN_WHEEL_SAMPLES, map_forked, worker_count
 
     forces = np.array([w.contact_force for w in result.wheels])
     positions = np.array([w.position for w in result.wheels])
