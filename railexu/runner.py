@@ -42,7 +42,7 @@ class RunOutcome:
         Floating slab track: its one-third-octave insertion loss against the ballasted track of the
         same rail (:func:`slab_insertion_loss`).
     stage_seconds : dict of str to float
-        Wall time of each stage of :func:`run_scenario`, s: ``"track fit"``, ``"solver"`` (the
+        Wall time of each stage of :func:`run_scenario`, s: ``"track fit and kernel"``, ``"solver"`` (the
         profiles, the build and the solve of every model), ``"receiver convolution"``, ``"analysis"``.
     """
 
@@ -74,13 +74,9 @@ def run_scenario(scenario: Scenario) -> RunOutcome:
         seconds[stage] = now - clock
         clock = now
 
-    fit = None
-    if scenario.continuous_track is not None:
-        from railexu.track import fit_two_dof
-
-        fit = fit_two_dof(scenario.continuous_track)
+    fit, kernel = _fit_and_kernel(scenario)
     track = fit.track if fit is not None else resolve_track(scenario)
-    lap("track fit")
+    lap("track fit and kernel")
     results = simulate_all(scenario, track=track)
     lap("solver")
     outcome = RunOutcome(scenario=scenario, results=results, fit=fit, stage_seconds=seconds)
@@ -94,9 +90,9 @@ def run_scenario(scenario: Scenario) -> RunOutcome:
         for model, result in results.items():  # the track's own sensors: no convolution
             outcome.receiver[model] = result.track_receiver
     elif scenario.receiver is not None:
-        from railexu.post.receiver import receiver_response, track_kernel
+        from railexu.post.receiver import receiver_response
 
-        outcome.kernel = track_kernel(scenario.continuous_track)
+        outcome.kernel = kernel
         for model, result in results.items():
             outcome.receiver[model] = receiver_response(result, scenario.receiver.position, outcome.kernel)
     lap("receiver convolution")
@@ -107,6 +103,31 @@ def run_scenario(scenario: Scenario) -> RunOutcome:
         result.extra.update(_validity(result))
     lap("analysis")
     return outcome
+
+
+def _fit_and_kernel(scenario: Scenario) -> tuple[Any, Any]:
+    """The 2-DOF fit of a continuous track, and its cross impulse response when a receiver needs
+    it (else None each): the two are independent, about a second each, so with a receiver the
+    kernel is computed by a forked process while this one fits
+    (:func:`railexu.processes.map_forked`; one process where ``RAILEXU_JOBS=1`` or none may start)."""
+    if scenario.continuous_track is None:
+        return None, None
+    from railexu.processes import map_forked, worker_count
+
+    parts = ["fit", "kernel"] if scenario.receiver is not None else ["fit"]
+    fit, *kernel = map_forked(lambda part: _track_part(scenario, part), parts, worker_count(None, True, len(parts)))
+    return fit, (kernel[0] if kernel else None)
+
+
+def _track_part(scenario: Scenario, part: str):
+    """``"fit"``: :func:`railexu.track.fit_two_dof`; ``"kernel"``: :func:`railexu.post.receiver.track_kernel`."""
+    if part == "fit":
+        from railexu.track import fit_two_dof
+
+        return fit_two_dof(scenario.continuous_track)
+    from railexu.post.receiver import track_kernel
+
+    return track_kernel(scenario.continuous_track)
 
 
 def _analyse(outcome: RunOutcome) -> None:

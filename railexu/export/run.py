@@ -42,6 +42,13 @@ class Figures:
         path = kwargs.get("path", args[-1] if args else None)
         return list(path) if isinstance(path, list) else [path]
 
+    def write(self, function, *args, weight: int = FIGURE_WEIGHT, **kwargs) -> None:
+        """``function(*args, **kwargs)``, any other file writer, now or queued with ``weight``."""
+        if self.queue is None:
+            function(*args, **kwargs)
+        else:
+            self.queue.append((weight, partial(function, *args, **kwargs)))
+
 
 _AT_ONCE = Figures()
 
@@ -310,4 +317,6 @@ def _write_the_rest(outcome, work: Path, views: dict[str, Any], folders: dict[st
     if outcome.fit is not None:
         from railexu.export.track import write_track_outputs
 
-        write_track_outputs(outcome.fit, outcome.scenario.continuous_track, work, kernel=outcome.kernel)
+        # receptance.csv/.png and track_fit.json: its receptance sweep and figure are most of it
+        figures.write(write_track_outputs, outcome.fit, outcome.scenario.continuous_track, work, kernel=outcome.kernel,
+                      weight=3 * FIGURE_WEIGHT)
