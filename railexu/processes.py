@@ -9,8 +9,12 @@
 """
 from __future__ import annotations
 
+import mmap
 import multiprocessing
 import os
+import pickle
+import shutil
+import tempfile
 from typing import Any, Callable, Sequence
 
 from railexu.errors import ScenarioError
@@ -66,28 +70,76 @@ def worker_count(jobs: int | None, large: bool, most: int) -> int:
     return max(1, min(jobs, most))
 
 
+#: The name start of the folders workers hand large results back through (:func:`to_shared_file`).
+SHARED_PREFIX = "railexu-shared-"
+#: Byte alignment of each array in a shared file (a cache line: aligned numpy arrays).
+_ALIGN = 64
+
 _work: dict[str, Any] = {}  # what forked workers of :func:`map_forked` inherit
 
 
-def map_forked(function: Callable[[Any], Any], items: Sequence[Any], jobs: int) -> list[Any]:
+def shared_root() -> str:
+    """Where workers' result files go: ``/dev/shm`` (memory) where there is one, else the
+    temporary folder of :mod:`tempfile`."""
+    return "/dev/shm" if os.path.isdir("/dev/shm") else tempfile.gettempdir()
+
+
+def to_shared_file(value: Any, path: str) -> tuple[bytes, str, list[tuple[int, int]]]:
+    """Hand ``value`` back from a worker without sending its arrays through a pipe: pickled with
+    its contiguous arrays out of band (pickle protocol 5), the arrays written to ``path`` (a file in
+    :func:`shared_root`); what :func:`from_shared_file` rebuilds it from: (pickle, path,
+    [(offset, bytes)] per array). (A coach's passage is 340 MB of histories: through the pool's pipe
+    that was a pickle, a transfer and an unpickle on the cores the other workers were solving on.)"""
+    buffers: list[pickle.PickleBuffer] = []
+    data = pickle.dumps(value, protocol=5, buffer_callback=buffers.append)
+    spans = []
+    with open(path, "wb") as f:
+        for buffer in buffers:
+            raw = buffer.raw()
+            offset = -(-f.tell() // _ALIGN) * _ALIGN
+            f.seek(offset)
+            f.write(raw)
+            spans.append((offset, raw.nbytes))
+    return data, path, spans
+
+
+def from_shared_file(data: bytes, path: str, spans: list[tuple[int, int]]) -> Any:
+    """The value :func:`to_shared_file` wrote: its arrays are the file's pages, mapped
+    copy-on-write (writable; a page is copied only if written, never otherwise); the file is
+    unlinked once mapped."""
+    try:
+        with open(path, "rb") as f:
+            size = os.fstat(f.fileno()).st_size
+            mapped = mmap.mmap(f.fileno(), size, access=mmap.ACCESS_COPY) if size else bytearray()
+    finally:
+        os.unlink(path)
+    view = memoryview(mapped)
+    return pickle.loads(data, buffers=[view[offset:offset + nbytes] for offset, nbytes in spans])
+
+
+def map_forked(function: Callable[[Any], Any], items: Sequence[Any], jobs: int, *, shared: bool = False) -> list[Any]:
     """``[function(item) for item in items]``, the items shared among ``jobs`` processes: this one
-    and ``jobs - 1`` forked workers (which inherit ``function`` and ``items``; only the results
-    travel, pickled). Interrupts as for a train's vehicles (:mod:`railexu.interrupts`): the handlers
-    are installed before the fork, an interrupt or an error terminates the workers and waits for
-    them before it goes on."""
+    (the first item) and ``jobs - 1`` forked workers (which inherit ``function`` and ``items``; only
+    the results travel: pickled through the pool, or with ``shared`` through files of
+    :func:`to_shared_file`, for results of large arrays). Interrupts as for a train's vehicles
+    (:mod:`railexu.interrupts`): the handlers are installed before the fork, an interrupt or an
+    error terminates the workers and waits for them before it goes on; the shared folder, railexu's
+    own, is removed in every case."""
     from railexu import interrupts
 
     if jobs <= 1 or len(items) <= 1:
         return [function(item) for item in items]
     context = multiprocessing.get_context("fork")
-    _work.update(function=function, items=list(items))
+    folder = tempfile.mkdtemp(prefix=SHARED_PREFIX, dir=shared_root()) if shared else None
+    _work.update(function=function, items=list(items), folder=folder)
     try:
         with interrupts.handled():
             pool = context.Pool(jobs - 1)
             try:
                 pending = pool.map_async(_call_in_worker, range(1, len(items)), chunksize=1)
                 first = function(items[0])
-                results = [first, *pending.get()]
+                rest = pending.get()
+                results = [first, *(from_shared_file(*r) for r in rest)] if shared else [first, *rest]
                 pool.close()
             except BaseException:
                 pool.terminate()
@@ -96,6 +148,8 @@ def map_forked(function: Callable[[Any], Any], items: Sequence[Any], jobs: int) 
                 pool.join()
     finally:
         _work.clear()
+        if folder is not None:
+            shutil.rmtree(folder, ignore_errors=True)
     return results
 
 
@@ -104,9 +158,13 @@ def _call_in_worker(index: int) -> Any:
     from railexu import interrupts
 
     try:
-        return _work["function"](_work["items"][index])
+        value = _work["function"](_work["items"][index])
+        if _work["folder"] is None:
+            return value
+        return to_shared_file(value, os.path.join(_work["folder"], f"item{index}.bin"))
     except interrupts.Interrupted as exc:
         raise SystemExit(exc.exit_status) from None
 
 
-__all__ = ["JOBS_VARIABLE", "PARALLEL_MIN_WHEEL_SAMPLES", "map_forked", "may_start_processes", "processors", "worker_count"]
+__all__ = ["JOBS_VARIABLE", "PARALLEL_MIN_WHEEL_SAMPLES", "SHARED_PREFIX", "from_shared_file", "map_forked",
+           "may_start_processes", "processors", "shared_root", "to_shared_file", "worker_count"]

@@ -35,7 +35,6 @@ once) and the command line prints its one line, exit status 130 or 143. Nothing 
 """
 from __future__ import annotations
 
-import mmap
 import multiprocessing
 import os
 import pickle
@@ -47,7 +46,8 @@ import exudyn as exu
 
 from railexu import interrupts
 from railexu.errors import ScenarioError
-from railexu.processes import JOBS_VARIABLE, worker_count
+from railexu.processes import (JOBS_VARIABLE, SHARED_PREFIX, from_shared_file, shared_root, to_shared_file,
+                               worker_count)
 from railexu.profiles.signal import ProfileSignal
 from railexu.scenario import Scenario, TwoDofTrack, train_of
 from railexu.vehicle import axle_offsets, first_axle_positions
@@ -57,9 +57,6 @@ from railexu.vehicle import axle_offsets, first_axle_positions
 PARALLEL_MIN_VEHICLE_STEPS = 200_000
 #: ``"condensed"`` or ``"items"``: how a ``[train]``'s vehicles are built (see the module docstring).
 SYSTEM_VARIABLE = "RAILEXU_TRAIN_SYSTEM"
-
-#: The name start of the folder the workers hand their results back through (see the module docstring).
-SHARED_PREFIX = "railexu-vehicles-"
 
 _task: dict[str, Any] = {}  # what the forked workers inherit: the run's scenario, track, profiles
 
@@ -134,12 +131,6 @@ def run_vehicles_apart(scenario: Scenario, contact_model: str, track: TwoDofTrac
                   body_units={k: v for part in parts for k, v in part.body_units.items()})
 
 
-def shared_root() -> str:
-    """Where the workers' result files go: ``/dev/shm`` (memory) where there is one, else the
-    temporary folder of :mod:`tempfile`."""
-    return "/dev/shm" if os.path.isdir("/dev/shm") else tempfile.gettempdir()
-
-
 def _solve_in_pool(count: int, jobs: int) -> list:
     """Every vehicle's Result, solved by ``jobs`` forked worker processes, in train order."""
     context = multiprocessing.get_context("fork")
@@ -150,7 +141,7 @@ def _solve_in_pool(count: int, jobs: int) -> list:
             pool = context.Pool(jobs)
             try:
                 # one vehicle per task, handed out in order as workers free up (vehicles differ in size)
-                parts = [_from_shared(*part) for part in
+                parts = [from_shared_file(*part) for part in
                          pool.imap(_solve_vehicle_in_worker, range(count), chunksize=1)]
                 pool.close()
             except BaseException:
@@ -163,45 +154,12 @@ def _solve_in_pool(count: int, jobs: int) -> list:
     return parts
 
 
-#: Byte alignment of each array in a worker's shared file (a cache line: aligned numpy arrays).
-_ALIGN = 64
-
-
-def _to_shared(result, path: str) -> tuple[bytes, str, list[tuple[int, int]]]:
-    """Pickle ``result`` with its contiguous arrays out of band, the arrays written to ``path``;
-    what :func:`_from_shared` rebuilds it from: (pickle, path, [(offset, bytes)] per array)."""
-    buffers: list[pickle.PickleBuffer] = []
-    data = pickle.dumps(result, protocol=5, buffer_callback=buffers.append)
-    spans = []
-    with open(path, "wb") as f:
-        for buffer in buffers:
-            raw = buffer.raw()
-            offset = -(-f.tell() // _ALIGN) * _ALIGN
-            f.seek(offset)
-            f.write(raw)
-            spans.append((offset, raw.nbytes))
-    return data, path, spans
-
-
-def _from_shared(data: bytes, path: str, spans: list[tuple[int, int]]):
-    """The object :func:`_to_shared` wrote: its arrays are the file's pages, mapped copy-on-write
-    (writable; a page is copied only if written); the file is unlinked once mapped."""
-    try:
-        with open(path, "rb") as f:
-            size = os.fstat(f.fileno()).st_size
-            mapped = mmap.mmap(f.fileno(), size, access=mmap.ACCESS_COPY) if size else bytearray()
-    finally:
-        os.unlink(path)
-    view = memoryview(mapped)
-    return pickle.loads(data, buffers=[view[offset:offset + nbytes] for offset, nbytes in spans])
-
-
 def _solve_vehicle_in_worker(index: int):
     """:func:`_solve_vehicle` in a pool's worker, its Result handed back through a shared file
-    (:func:`_to_shared`): a SIGTERM (the master terminating the pool) makes it leave quietly once
+    (:func:`railexu.processes.to_shared_file`): a SIGTERM (the master terminating the pool) makes it leave quietly once
     its solver has stopped."""
     try:
-        return _to_shared(_solve_vehicle(index), os.path.join(_task["folder"], f"vehicle{index + 1}.bin"))
+        return to_shared_file(_solve_vehicle(index), os.path.join(_task["folder"], f"vehicle{index + 1}.bin"))
     except interrupts.Interrupted as exc:
         raise SystemExit(exc.exit_status) from None
     except Exception as exc:
@@ -235,5 +193,5 @@ def _solve_vehicle(index: int):
     return solve(mbs, scenario, items)
 
 
-__all__ = ["JOBS_VARIABLE", "PARALLEL_MIN_VEHICLE_STEPS", "SHARED_PREFIX", "SYSTEM_VARIABLE", "jobs_for",
-           "run_vehicles_apart", "shared_root", "train_system"]
+__all__ = ["JOBS_VARIABLE", "PARALLEL_MIN_VEHICLE_STEPS", "SYSTEM_VARIABLE", "jobs_for", "run_vehicles_apart",
+           "train_system"]

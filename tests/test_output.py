@@ -239,3 +239,29 @@ def test_a_trains_wheels_and_bodies_are_named_in_the_hdf5_file(default_data, tmp
         for name, unit in bodies.items():
             assert g["bodies"][name.replace(" ", "_")].attrs["units"] == unit
             assert g["bodies"][name.replace(" ", "_")].shape == g["time"].shape == (201,)
+
+
+def test_a_trains_view_filtered_in_two_processes_is_the_serial_view_bit_for_bit(default_data):
+    # a train's wheels and bodies are filtered in groups in parallel processes (each history by
+    # itself, handed back through shared memory): the same arrays as in one process
+    from railexu.export.histories import stored_rate, stored_view
+    from railexu.export.run import drawn_or_stored
+
+    data = copy.deepcopy(default_data)
+    del data["vehicle"]
+    data["train"] = {"speed_kmh": 100.0, "vehicles": ["manchester_coach", "manchester_coach"]}
+    data["solver"]["duration"] = 0.02
+    data["contact"]["model"] = "nonlinear"
+    s = scenario(data)
+    full = run_scenario(s).results["nonlinear"]
+    rate, channels = stored_rate(full, s.output), drawn_or_stored(s)
+    serial, parallel = stored_view(full, rate, channels, jobs=1), stored_view(full, rate, channels, jobs=2)
+    np.testing.assert_array_equal(parallel.time, serial.time)
+    assert [w.label for w in parallel.wheels] == [w.label for w in serial.wheels] and len(serial.wheels) == 8
+    for a, b in zip(serial.wheels, parallel.wheels, strict=True):
+        for name, history in vars(a).items():
+            if isinstance(history, np.ndarray):
+                np.testing.assert_array_equal(getattr(b, name), history, err_msg=f"{a.label} {name}")
+    assert list(parallel.bodies) == list(serial.bodies)
+    for name, history in serial.bodies.items():
+        np.testing.assert_array_equal(parallel.bodies[name], history, err_msg=name)

@@ -16,8 +16,8 @@ from railexu.model.train import add_train_on_two_dof_tracks
 from railexu.scenario import parse_scenario, train_of
 from railexu.simulation import resolve_track, simulate, solve, wheel_profiles
 from railexu.vehicle import first_axle_positions
-from railexu.vehicles_apart import (JOBS_VARIABLE, PARALLEL_MIN_VEHICLE_STEPS, SHARED_PREFIX, jobs_for,
-                                    run_vehicles_apart, shared_root)
+from railexu.processes import SHARED_PREFIX, shared_root
+from railexu.vehicles_apart import JOBS_VARIABLE, PARALLEL_MIN_VEHICLE_STEPS, jobs_for, run_vehicles_apart
 
 ROUGH = {"kind": "random", "spectrum": "cnossos_wheel_cast_iron", "seed": 1}
 FLAT = {"kind": "flat", "shape": "rounded", "depth": 0.9e-3, "length": 0.08, "start": 0.2}
@@ -157,9 +157,9 @@ def test_the_workers_hand_back_writable_arrays_and_leave_no_shared_file(default_
 
 
 def test_a_result_passes_through_a_shared_file_unchanged(tmp_path):
-    # the hand-back of :mod:`railexu.vehicles_apart` on its own: arrays of any size and dtype,
+    # the hand-back of a worker's result (railexu.processes) on its own: arrays of any size and dtype,
     # nested in dataclasses and dicts, come back equal; the file is unlinked once mapped
-    from railexu.vehicles_apart import _from_shared, _to_shared
+    from railexu.processes import from_shared_file as _from_shared, to_shared_file as _to_shared
 
     value = {"a": np.arange(10.0), "b": [np.ones((3, 4), dtype=np.float32), np.array([], dtype=float)],
              "c": np.arange(7, dtype=np.int64)[::2], "label": "vehicle 1 axle 1"}

@@ -79,27 +79,48 @@ def _decimated(time: np.ndarray, arrays: list[np.ndarray], rate: StoredRate) -> 
 LINEAR_CHANNELS = ("position",)
 
 
-def stored_view(result, rate: StoredRate, channels: list[str] | None = None):
+#: From this many samples to filter (a train's passage: some 270 million, 2.6 s) the view's wheels
+#: and bodies are filtered in parallel processes (:func:`stored_view`).
+PARALLEL_MIN_SAMPLES = 50_000_000
+
+
+def stored_view(result, rate: StoredRate, channels: list[str] | None = None, jobs: int | None = None):
     """``result`` at the stored rate: a copy whose time, wheel histories and body histories are
     filtered and decimated (``result`` itself when q = 1). Its metrics are not to be used: they are
     the full-rate result's.
 
     ``channels``: the wheel histories to decimate (names of :data:`WHEEL_ARRAYS`), the others are
     None in the view (nothing stores or draws them); None: every one. The wheel's position is kept
-    every q-th sample without a filter (:data:`LINEAR_CHANNELS`)."""
+    every q-th sample without a filter (:data:`LINEAR_CHANNELS`). With at least
+    :data:`PARALLEL_MIN_SAMPLES` samples to filter the wheels and bodies are shared among ``jobs``
+    processes (default ``RAILEXU_JOBS`` or the processors; :func:`railexu.processes.worker_count`),
+    each history filtered as in one process, handed back through shared memory
+    (:func:`railexu.processes.map_forked`)."""
+    from railexu.processes import map_forked, worker_count
+
     if rate.factor == 1:
         return result
-    wheels = []
-    time = result.time[::rate.factor]
     wanted = WHEEL_ARRAYS if channels is None else [n for n in WHEEL_ARRAYS if n in channels]
-    for wheel in result.wheels:  # one wheel at a time: bounded memory for a long train
+
+    def wheel_view(wheel):
         names = [n for n in wanted if getattr(wheel, n) is not None and n not in LINEAR_CHANNELS]
-        time, values = _decimated(result.time, [getattr(wheel, n) for n in names], rate)
+        _, values = _decimated(result.time, [getattr(wheel, n) for n in names], rate)
         kept = {n: (getattr(wheel, n)[::rate.factor].copy() if n in wanted and getattr(wheel, n) is not None
                     else None) for n in WHEEL_ARRAYS if n not in names}
-        wheels.append(dataclasses.replace(wheel, **dict(zip(names, values)), **kept))
-    bodies = dict(zip(result.bodies, _decimated(result.time, list(result.bodies.values()), rate)[1]))
-    return dataclasses.replace(result, time=time, wheels=wheels, bodies=bodies)
+        return dataclasses.replace(wheel, **dict(zip(names, values)), **kept)
+
+    def part(span):  # one wheel at a time: bounded memory for a long train
+        rows, names = span
+        bodies = _decimated(result.time, [result.bodies[n] for n in names], rate)[1]
+        return [wheel_view(result.wheels[i]) for i in rows], dict(zip(names, bodies))
+
+    samples = result.time.size * (len(result.wheels) * len(wanted) + len(result.bodies))
+    jobs = worker_count(jobs, samples >= PARALLEL_MIN_SAMPLES, max(len(result.wheels), 1))
+    spans = list(zip(np.array_split(np.arange(len(result.wheels)), jobs),
+                     np.array_split(np.array(list(result.bodies), dtype=object), jobs)))
+    parts = map_forked(part, [(rows, list(names)) for rows, names in spans], jobs, shared=True)
+    return dataclasses.replace(result, time=result.time[::rate.factor], wheels=[w for p in parts for w in p[0]],
+                               bodies={k: v for p in parts for k, v in p[1].items()})
 
 
 def history_stem(scenario, index: int, wheel) -> str:
