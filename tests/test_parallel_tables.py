@@ -14,6 +14,7 @@ import pytest
 
 from railexu.export.parallel_tables import table_jobs, write_tables
 from railexu.export.tables import write_csv
+from tests.test_safety_interrupts import assert_no_process_left
 
 
 def tables_in(folder: Path, count: int = 5, rows: int = 3000) -> list:
@@ -104,11 +105,4 @@ def test_a_signal_while_workers_write_leaves_no_folder_and_no_process(tmp_path, 
     assert status == 128 + signum, process.stderr.read()
     assert process.stderr.read().strip().splitlines() == ["railexu: interrupted"]
     assert list(tmp_path.iterdir()) == []  # no results folder, no temporary one
-    deadline = time.monotonic() + 10
-    while True:  # no worker outlives the master
-        try:
-            os.killpg(process.pid, 0)
-        except ProcessLookupError:
-            break
-        assert time.monotonic() < deadline, "a worker outlived the interrupted write"
-        time.sleep(0.1)
+    assert_no_process_left(process)  # no worker outlives the master
