@@ -25,10 +25,10 @@ from railexu.post.run_analysis import spectra_summary
 HDF5_NAME = "histories.h5"
 
 
-class Figures:
-    """Where a run's figures are drawn: at once (``queue`` None, the default everywhere but
-    :func:`write_run`) or queued as tasks that :func:`write_run` shares among its processes with
-    the large tables (:func:`railexu.export.parallel_tables.write_tables`)."""
+class FileTasks:
+    """Where a run's figures (and other files given to it) are written: at once (``queue`` None,
+    the default everywhere but :func:`write_run`) or queued as tasks that :func:`write_run` shares
+    among its processes with the large tables (:func:`railexu.export.parallel_tables.write_tables`)."""
 
     def __init__(self, queue: list | None = None):
         self.queue = queue
@@ -50,7 +50,7 @@ class Figures:
             self.queue.append((weight, partial(function, *args, **kwargs)))
 
 
-_AT_ONCE = Figures()
+_AT_ONCE = FileTasks()
 
 
 def summary(outcome, model: str) -> dict[str, Any]:
@@ -157,14 +157,14 @@ def large_tables(outcome, model: str, folder: Path, view) -> list:
 
 
 def write_model_folder(outcome, model: str, folder: Path, view=None, *, tables_apart: bool = False,
-                       figures: Figures = _AT_ONCE) -> list[Path]:
+                       tasks: FileTasks = _AT_ONCE) -> list[Path]:
     """One contact model's files: summary.json, contact_force.png, with ``[output] format = "csv"``
     time_history.csv (+ one per further wheel), and with a receiver receiver_spectrum.csv/.png
     (and receiver_velocity.csv in CSV format). ``view``: the result at the stored rate
     (:func:`railexu.export.histories.stored_view`; made here when not given): the stored histories
     and the figures come from it, summary.json from the full-rate result. ``tables_apart``: the
-    :func:`large_tables` are written by the caller (their paths are still returned); ``figures``:
-    where the figures are drawn (:class:`Figures`; default at once)."""
+    :func:`large_tables` are written by the caller (their paths are still returned); ``tasks``:
+    where the figures are drawn (:class:`FileTasks`; default at once)."""
     result = outcome.results[model]
     draw = outcome.scenario.output.figures
     rate = stored_rate(result, outcome.scenario.output)
@@ -176,16 +176,16 @@ def write_model_folder(outcome, model: str, folder: Path, view=None, *, tables_a
         for table in tables:
             write_csv(*table)
     if result.bodies and draw:
-        paths += figures.draw(bodies_figure, view, folder / "bodies.png")
+        paths += tasks.draw(bodies_figure, view, folder / "bodies.png")
     paths.append(write_summary_json(folder / "summary.json", summary(outcome, model)))
     analysis = outcome.analysis.get(model)
     settling = analysis.settling.time_s if analysis is not None else None
     if draw:
-        paths += figures.draw(contact_force_figure, {model: view}, folder / "contact_force.png", settling_s=settling)
+        paths += tasks.draw(contact_force_figure, {model: view}, folder / "contact_force.png", settling_s=settling)
         if len(result.wheels) > 1:
-            paths += figures.draw(wheel_forces_figure, view, folder / "contact_force_wheels.png")
+            paths += tasks.draw(wheel_forces_figure, view, folder / "contact_force_wheels.png")
     if analysis is not None:
-        paths += _analysis_files(analysis, model, folder, draw, figures)
+        paths += _analysis_files(analysis, model, folder, draw, tasks)
     if model in outcome.ground_spectra:
         paths.append(write_ground_force_spectrum(outcome.ground_spectra[model], folder / "ground_force_spectrum.csv"))
     if outcome.insertion_loss is not None:
@@ -225,7 +225,7 @@ def write_hdf5(outcome, views: dict[str, Any], path: Path) -> Path:
 
 
 def _analysis_files(analysis, model: str, folder: Path, draw: bool = True,
-                    figures: Figures = _AT_ONCE) -> list[Path]:
+                    tasks: FileTasks = _AT_ONCE) -> list[Path]:
     """The spectra (contact force per wheel; with a receiver, its velocity and acceleration) as
     CSV and (with ``draw``) figures, and the receiver's motion with its running RMS values."""
     from railexu.defaults import defaults
@@ -234,7 +234,7 @@ def _analysis_files(analysis, model: str, folder: Path, draw: bool = True,
     paths = [write_force_spectrum(analysis.forces, folder / "contact_force_spectrum.csv"),
              write_force_psd(analysis.forces, folder / "contact_force_psd.csv", top)]
     if draw:
-        paths += figures.draw(force_spectrum_figure, analysis.forces, model, folder / "contact_force_spectrum.png")
+        paths += tasks.draw(force_spectrum_figure, analysis.forces, model, folder / "contact_force_spectrum.png")
     receiver = analysis.receiver
     if receiver is not None:
         velocity, acceleration = receiver.spectra["velocity"], receiver.spectra["acceleration"]
@@ -244,8 +244,8 @@ def _analysis_files(analysis, model: str, folder: Path, draw: bool = True,
         paths.append(write_receiver_motion(receiver, folder / "receiver_motion.csv"))
         if not draw:
             return paths
-        paths += figures.draw(receiver_spectrum_figure, {model: receiver.spectra}, folder / "receiver_spectrum.png")
-        paths += figures.draw(receiver_motion_figure, receiver, analysis.passage, analysis.settling.time_s, model,
+        paths += tasks.draw(receiver_spectrum_figure, {model: receiver.spectra}, folder / "receiver_spectrum.png")
+        paths += tasks.draw(receiver_motion_figure, receiver, analysis.passage, analysis.settling.time_s, model,
                               folder / "receiver_motion.png")
     return paths
 
@@ -285,30 +285,30 @@ def write_run(outcome, out_dir: str | Path, *, overwrite: bool = False) -> Path:
             tasks.append((numbers // 10, partial(write_hdf5, outcome, views, work / HDF5_NAME)))
         # the large tables, the HDF5 file and the figures shared by worker processes (a train's),
         # while this one first writes the small files
-        _write_the_rest(outcome, work, views, folders, Figures(tasks))
+        _write_the_rest(outcome, work, views, folders, FileTasks(tasks))
         write_tables(tables, tasks=tasks)
     return Path(os.path.abspath(out_dir))
 
 
 def _write_the_rest(outcome, work: Path, views: dict[str, Any], folders: dict[str, Path],
-                    figures: Figures = _AT_ONCE) -> None:
+                    tasks: FileTasks = _AT_ONCE) -> None:
     """Everything of :func:`write_run` but the large tables and the HDF5 file: summaries, spectra,
-    track fit, and the figures (drawn where ``figures`` says)."""
+    track fit, and the figures (drawn where ``tasks`` says)."""
     models = list(outcome.results)
     draw = outcome.scenario.output.figures
     for model in models:
-        write_model_folder(outcome, model, folders[model], views[model], tables_apart=True, figures=figures)
+        write_model_folder(outcome, model, folders[model], views[model], tables_apart=True, tasks=tasks)
     if len(models) == 1:
         if outcome.receiver and draw:
-            figures.draw(receiver_velocity_figure, outcome.receiver, work / "receiver_velocity.png",
+            tasks.draw(receiver_velocity_figure, outcome.receiver, work / "receiver_velocity.png",
                          passage=_passage(outcome), settling_s=_settling(outcome))
     else:
         if draw:
-            figures.draw(contact_force_figure, views, work / "contact_force.png", settling_s=_settling(outcome))
+            tasks.draw(contact_force_figure, views, work / "contact_force.png", settling_s=_settling(outcome))
         if outcome.receiver and draw:
-            figures.draw(receiver_velocity_figure, outcome.receiver, work / "receiver_velocity.png",
+            tasks.draw(receiver_velocity_figure, outcome.receiver, work / "receiver_velocity.png",
                          passage=_passage(outcome), settling_s=_settling(outcome))
-            figures.draw(receiver_spectrum_figure, {m: a.receiver.spectra for m, a in outcome.analysis.items()},
+            tasks.draw(receiver_spectrum_figure, {m: a.receiver.spectra for m, a in outcome.analysis.items()},
                          work / "receiver_spectrum.png")
         write_summary_json(work / "summary.json", {"contact_models": models,
                                                    **{m: with_units(outcome.metrics(m)) for m in models},
@@ -318,5 +318,5 @@ def _write_the_rest(outcome, work: Path, views: dict[str, Any], folders: dict[st
         from railexu.export.track import write_track_outputs
 
         # receptance.csv/.png and track_fit.json: its receptance sweep and figure are most of it
-        figures.write(write_track_outputs, outcome.fit, outcome.scenario.continuous_track, work, kernel=outcome.kernel,
+        tasks.write(write_track_outputs, outcome.fit, outcome.scenario.continuous_track, work, kernel=outcome.kernel,
                       weight=3 * FIGURE_WEIGHT)
