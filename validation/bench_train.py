@@ -1,7 +1,7 @@
 """A train passing a receiver: 8 Manchester coaches (32 axles) at 100 km/h, the whole passage.
 
 Run from the repository root: ``python -m validation.bench_train [--coaches N] [--duration S]
-[--step S] [--out DIR]``. The scenario is built here (nothing to edit): the coaches coupled
+[--step S] [--out DIR] [--format hdf5|csv] [--newton-tolerance X]``. The scenario is built here (nothing to edit): the coaches coupled
 buffer to buffer, the leading axle 15 m before the receiver at t = 0, every wheel with CNOSSOS
 cast-iron roughness and a rounded flat (0.9 mm, 80 mm) on vehicle 1 axle 3, each wheel on its own
 2-DOF track fitted to the continuous ballasted track (Thompson's set), nonlinear Hertz, the receiver
@@ -9,10 +9,10 @@ velocity by convolution. The default duration covers the passage: from the leadi
 before the receiver to the last axle 15 m past it.
 
 Runs what ``railexu run`` runs (:func:`railexu.runner.run_scenario`, then
-:func:`railexu.export.run.write_run` with the default ``[output]``: CSV, 20 kHz, figures) and
-prints the wall time of each stage (2-DOF fit, solver, receiver convolution, analysis, exports),
-the total, and the wheel-seconds simulated per second of wall time (wheels x simulated time /
-wall time).
+:func:`railexu.export.run.write_run`: histories at 20 kHz as HDF5, ``--format csv`` for the
+default CSV files, every figure) and prints the wall time of each stage (2-DOF fit, solver,
+receiver convolution, analysis, exports), the total, and the wheel-seconds simulated per second of
+wall time (wheels x simulated time / wall time).
 Issue 10's target: under 60 s for the whole passage on this 2-core machine, solver and exports
 together. Not a test: a measurement (the machine is shared; run it when it is idle).
 
@@ -45,7 +45,7 @@ SPEED_KMH = 100.0
 LEAD_IN = 15.0  # m before the receiver at t = 0, and past it at the end
 
 
-def scenario(coaches: int, duration: float | None, step: float, output_format: str = "csv",
+def scenario(coaches: int, duration: float | None, step: float, output_format: str = "hdf5",
              newton_tolerance: float | None = None):
     """The benchmark scenario (see the module docstring); duration None: the whole passage."""
     with open(default_scenario_path(), "rb") as f:
@@ -78,7 +78,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--step", type=float, default=1e-5, help="s")
     parser.add_argument("--out", help="results folder (default: a temporary one, removed)")
     parser.add_argument("--jobs", type=int, default=None, help="worker processes (default: RAILEXU_JOBS or the CPUs)")
-    parser.add_argument("--format", choices=["csv", "hdf5"], default="csv", help="[output] format")
+    parser.add_argument("--format", choices=["csv", "hdf5"], default="hdf5",
+                        help='[output] format (default "hdf5", the format for a train: as CSV its histories are '
+                             '35 files of 831 MB)')
     parser.add_argument("--newton-tolerance", type=float, default=None,
                         help="[solver] newton_tolerance (default: railexu's, 1e-5)")
     parser.add_argument("--reference", type=float, default=0.2,
