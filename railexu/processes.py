@@ -164,6 +164,12 @@ def _call_in_worker(index: int) -> Any:
         return to_shared_file(value, os.path.join(_work["folder"], f"item{index}.bin"))
     except interrupts.Interrupted as exc:
         raise SystemExit(exc.exit_status) from None
+    except Exception as exc:
+        try:  # the pool sends it back pickled; one that cannot be rebuilt would hang the pool
+            pickle.loads(pickle.dumps(exc))
+        except Exception:
+            raise RuntimeError(f"{type(exc).__name__}: {exc}") from None
+        raise
 
 
 __all__ = ["JOBS_VARIABLE", "PARALLEL_MIN_WHEEL_SAMPLES", "SHARED_PREFIX", "from_shared_file", "map_forked",

@@ -10,44 +10,38 @@ at the same time. :func:`run_vehicles_apart` does both:
   linear system of the vehicle and its tracks in one ``ObjectGenericODE2``, the contacts as
   usual; the same results within 1e-9 of the peak force, about three times faster); the paper's
   row of wheels (no ``[train]``) is built item by item, unchanged;
-- with ``jobs > 1`` the vehicles are shared among that many worker processes (forked: each
-  inherits the scenario and profiles), and the results merged in train order: the same numbers
-  as a serial run, bit for bit (each vehicle's system is the same, only the process differs).
+- with ``jobs > 1`` the vehicles are shared among that many processes, this one and ``jobs - 1``
+  forked workers that inherit the scenario and profiles (:func:`railexu.processes.map_forked`),
+  and the results merged in train order: the same numbers as a serial run, bit for bit (each
+  vehicle's system is the same, only the process differs).
 
 ``jobs`` defaults to the environment variable ``RAILEXU_JOBS`` (a whole number >= 1), else to the
 processors this process may use when the run is long enough to be worth a process (at least
 :data:`PARALLEL_MIN_VEHICLE_STEPS` vehicle-steps), else 1; it never exceeds the vehicles.
 
 A worker hands its vehicle's Result back through a file in shared memory (``/dev/shm`` where
-there is one), not through the pool's pipe: the result is pickled with its arrays out of band
-(pickle protocol 5), the arrays written to the file, and the master maps the file copy-on-write,
-so that its arrays are the file's pages, never copied (a coach's passage is 340 MB of histories:
-through the pipe that was a pickle, a pipe transfer and an unpickle, on the cores the other
-workers were solving on). The file is unlinked as soon as it is mapped; the folder, railexu's own,
-is removed when the pool is done, also on an interrupt.
+there is one), not through the pool's pipe (:func:`railexu.processes.to_shared_file`): the
+master maps the file copy-on-write, so that its arrays are the file's pages, never copied (a
+coach's passage is 340 MB of histories: through the pipe that was a pickle, a pipe transfer and
+an unpickle, on the cores the other workers were solving on). The file is unlinked as soon as it
+is mapped; the folder, railexu's own, is removed when the pool is done, also on an interrupt.
 
 Interrupts (:mod:`railexu.interrupts`): the master installs railexu's handlers before it forks,
 so the workers inherit them. Ctrl-C reaches the whole process group: the workers ignore it and
-the master, waiting for them, raises :class:`~railexu.interrupts.Interrupted` at once; SIGTERM
-reaches the master alone, which does the same. Leaving, the master terminates the pool (SIGTERM to
+the master, solving its own vehicle (it stops after its step) or waiting for the others, raises
+:class:`~railexu.interrupts.Interrupted`; SIGTERM reaches the master alone, which does the same. Leaving, the master terminates the pool (SIGTERM to
 each worker: a worker in its solver stops after its step and leaves quietly, an idle one leaves at
 once) and the command line prints its one line, exit status 130 or 143. Nothing is written here.
 """
 from __future__ import annotations
 
-import multiprocessing
 import os
-import pickle
-import shutil
-import tempfile
 from typing import Any
 
 import exudyn as exu
 
-from railexu import interrupts
 from railexu.errors import ScenarioError
-from railexu.processes import (JOBS_VARIABLE, SHARED_PREFIX, from_shared_file, shared_root, to_shared_file,
-                               worker_count)
+from railexu.processes import JOBS_VARIABLE, map_forked, worker_count
 from railexu.profiles.signal import ProfileSignal
 from railexu.scenario import Scenario, TwoDofTrack, train_of
 from railexu.vehicle import axle_offsets, first_axle_positions
@@ -114,10 +108,8 @@ def run_vehicles_apart(scenario: Scenario, contact_model: str, track: TwoDofTrac
     jobs = jobs_for(count, scenario.solver.number_of_steps, jobs)
     _task.update(scenario=scenario, contact_model=contact_model, track=track, profiles=profiles, system=system)
     try:
-        if jobs == 1:
-            parts = [_solve_vehicle(index) for index in range(count)]
-        else:
-            parts = _solve_in_pool(count, jobs)
+        # one vehicle per task, handed out in order as processes free up (vehicles differ in size)
+        parts = map_forked(_solve_vehicle, range(count), jobs, shared=True)
     finally:
         _task.clear()
     if len(parts) == 1:
@@ -129,45 +121,6 @@ def run_vehicles_apart(scenario: Scenario, contact_model: str, track: TwoDofTrac
                   wall_time=sum(part.wall_time for part in parts),
                   bodies={k: v for part in parts for k, v in part.bodies.items()},
                   body_units={k: v for part in parts for k, v in part.body_units.items()})
-
-
-def _solve_in_pool(count: int, jobs: int) -> list:
-    """Every vehicle's Result, solved by ``jobs`` forked worker processes, in train order."""
-    context = multiprocessing.get_context("fork")
-    folder = tempfile.mkdtemp(prefix=SHARED_PREFIX, dir=shared_root())
-    _task["folder"] = folder
-    try:
-        with interrupts.handled():  # installed before the fork: the workers inherit railexu's handlers
-            pool = context.Pool(jobs)
-            try:
-                # one vehicle per task, handed out in order as workers free up (vehicles differ in size)
-                parts = [from_shared_file(*part) for part in
-                         pool.imap(_solve_vehicle_in_worker, range(count), chunksize=1)]
-                pool.close()
-            except BaseException:
-                pool.terminate()  # SIGTERM to every worker: a solver stops after its step, idle ones leave
-                raise
-            finally:
-                pool.join()
-    finally:
-        shutil.rmtree(folder, ignore_errors=True)
-    return parts
-
-
-def _solve_vehicle_in_worker(index: int):
-    """:func:`_solve_vehicle` in a pool's worker, its Result handed back through a shared file
-    (:func:`railexu.processes.to_shared_file`): a SIGTERM (the master terminating the pool) makes it leave quietly once
-    its solver has stopped."""
-    try:
-        return to_shared_file(_solve_vehicle(index), os.path.join(_task["folder"], f"vehicle{index + 1}.bin"))
-    except interrupts.Interrupted as exc:
-        raise SystemExit(exc.exit_status) from None
-    except Exception as exc:
-        try:  # the pool sends it back pickled; one that cannot be rebuilt would hang the pool
-            pickle.loads(pickle.dumps(exc))
-        except Exception:
-            raise RuntimeError(f"{type(exc).__name__}: {exc}") from None
-        raise
 
 
 def _solve_vehicle(index: int):
