@@ -118,13 +118,13 @@ def from_shared_file(data: bytes, path: str, spans: list[tuple[int, int]]) -> An
 
 
 def map_forked(function: Callable[[Any], Any], items: Sequence[Any], jobs: int, *, shared: bool = False) -> list[Any]:
-    """``[function(item) for item in items]``, the items shared among ``jobs`` processes: this one
-    (the first item) and ``jobs - 1`` forked workers (which inherit ``function`` and ``items``; only
-    the results travel: pickled through the pool, or with ``shared`` through files of
-    :func:`to_shared_file`, for results of large arrays). Interrupts as for a train's vehicles
-    (:mod:`railexu.interrupts`): the handlers are installed before the fork, an interrupt or an
-    error terminates the workers and waits for them before it goes on; the shared folder, railexu's
-    own, is removed in every case."""
+    """``[function(item) for item in items]``, the items shared among ``jobs`` forked worker
+    processes, one at a time in order as each frees up, while this one waits (the workers inherit
+    ``function`` and ``items``; only the results travel: pickled through the pool, or with
+    ``shared`` through files of :func:`to_shared_file`, for results of large arrays). Interrupts as
+    for a train's vehicles (:mod:`railexu.interrupts`): the handlers are installed before the fork,
+    an interrupt or an error terminates the workers and waits for them before it goes on; the
+    shared folder, railexu's own, is removed in every case."""
     from railexu import interrupts
 
     if jobs <= 1 or len(items) <= 1:
@@ -134,12 +134,11 @@ def map_forked(function: Callable[[Any], Any], items: Sequence[Any], jobs: int, 
     _work.update(function=function, items=list(items), folder=folder)
     try:
         with interrupts.handled():
-            pool = context.Pool(jobs - 1)
+            pool = context.Pool(jobs)
             try:
-                pending = pool.map_async(_call_in_worker, range(1, len(items)), chunksize=1)
-                first = function(items[0])
-                rest = pending.get()
-                results = [first, *(from_shared_file(*r) for r in rest)] if shared else [first, *rest]
+                results = pool.map(_call_in_worker, range(len(items)), chunksize=1)
+                if shared:
+                    results = [from_shared_file(*r) for r in results]
                 pool.close()
             except BaseException:
                 pool.terminate()

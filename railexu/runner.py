@@ -107,9 +107,9 @@ def run_scenario(scenario: Scenario) -> RunOutcome:
 
 def _fit_and_kernel(scenario: Scenario) -> tuple[Any, Any]:
     """The 2-DOF fit of a continuous track, and its cross impulse response when a receiver needs
-    it (else None each): the two are independent, about a second each, so with a receiver the
-    kernel is computed by a forked process while this one fits
-    (:func:`railexu.processes.map_forked`; one process where ``RAILEXU_JOBS=1`` or none may start)."""
+    it (else None each): the two are independent, about a second each, so with a receiver they
+    are computed by two forked processes at once (:func:`railexu.processes.map_forked`; in this
+    one where ``RAILEXU_JOBS=1`` or no process may start)."""
     if scenario.continuous_track is None:
         return None, None
     from railexu.processes import map_forked, worker_count

@@ -10,10 +10,10 @@ at the same time. :func:`run_vehicles_apart` does both:
   linear system of the vehicle and its tracks in one ``ObjectGenericODE2``, the contacts as
   usual; the same results within 1e-9 of the peak force, about three times faster); the paper's
   row of wheels (no ``[train]``) is built item by item, unchanged;
-- with ``jobs > 1`` the vehicles are shared among that many processes, this one and ``jobs - 1``
-  forked workers that inherit the scenario and profiles (:func:`railexu.processes.map_forked`),
-  and the results merged in train order: the same numbers as a serial run, bit for bit (each
-  vehicle's system is the same, only the process differs).
+- with ``jobs > 1`` the vehicles are shared among that many forked worker processes that inherit
+  the scenario and profiles (:func:`railexu.processes.map_forked`), and the results merged in
+  train order: the same numbers as a serial run, bit for bit (each vehicle's system is the same,
+  only the process differs).
 
 ``jobs`` defaults to the environment variable ``RAILEXU_JOBS`` (a whole number >= 1), else to the
 processors this process may use when the run is long enough to be worth a process (at least
@@ -28,8 +28,8 @@ is mapped; the folder, railexu's own, is removed when the pool is done, also on 
 
 Interrupts (:mod:`railexu.interrupts`): the master installs railexu's handlers before it forks,
 so the workers inherit them. Ctrl-C reaches the whole process group: the workers ignore it and
-the master, solving its own vehicle (it stops after its step) or waiting for the others, raises
-:class:`~railexu.interrupts.Interrupted`; SIGTERM reaches the master alone, which does the same. Leaving, the master terminates the pool (SIGTERM to
+the master, waiting for them, raises :class:`~railexu.interrupts.Interrupted` at once; SIGTERM
+reaches the master alone, which does the same. Leaving, the master terminates the pool (SIGTERM to
 each worker: a worker in its solver stops after its step and leaves quietly, an idle one leaves at
 once) and the command line prints its one line, exit status 130 or 143. Nothing is written here.
 """
