@@ -28,6 +28,10 @@ class ScenarioError(ValueError):
         self.allowed = allowed
         super().__init__(f"{key} = {shown_value(value)}: {allowed}")
 
+    def __reduce__(self):
+        # rebuilt from what it was made of: one raised in a worker process reaches the master whole
+        return type(self), (self.key, self.value, self.allowed)
+
 
 class SimulationError(RuntimeError):
     """The solver failed (divergence, NaN, Newton failure); the message names step and likely cause."""

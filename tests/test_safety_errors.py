@@ -92,3 +92,16 @@ def test_errors_from_the_real_command_line_carry_no_traceback(tmp_path):
     done = subprocess.run([sys.executable, "-m", "railexu", "run", "missing.toml", "--out", "x"],
                           cwd=tmp_path, capture_output=True, text=True, timeout=120)
     assert done.returncode == 2 and "missing.toml" in one_line(done.stderr)
+
+
+def test_a_scenario_error_survives_the_trip_from_a_worker_process():
+    # an error found in a worker (a track fit computed beside the kernel, a vehicle's build) is
+    # pickled back to the master: it must come back the same, for the same one-line message
+    import pickle
+
+    from railexu.errors import ScenarioError
+
+    error = ScenarioError("[track] pad_loss_factor", 0.5, "a number in (0, 1)")
+    back = pickle.loads(pickle.dumps(error))
+    assert type(back) is ScenarioError and str(back) == str(error)
+    assert (back.key, back.value, back.allowed) == (error.key, error.value, error.allowed)
