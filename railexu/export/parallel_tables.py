@@ -64,7 +64,13 @@ def table_jobs(tables: Sequence[Table], jobs: int | None = None) -> int:
     ScenarioError
         ``RAILEXU_JOBS`` (or ``jobs``) is not a whole number >= 1.
     """
-    return worker_count(jobs, sum(table_numbers(t) for t in tables) >= PARALLEL_MIN_NUMBERS, len(tables))
+    return _jobs_for([table_numbers(t) for t in tables], jobs)
+
+
+def _jobs_for(weights: Sequence[int], jobs: int | None) -> int:
+    """The processes for pieces of work of these weights (numbers): several from
+    :data:`PARALLEL_MIN_NUMBERS` in all, at most one a piece."""
+    return worker_count(jobs, sum(weights) >= PARALLEL_MIN_NUMBERS, len(weights))
 
 
 def write_tables(tables: Sequence[Table], alongside: Callable[[], Any] | None = None,
@@ -90,7 +96,7 @@ def write_tables(tables: Sequence[Table], alongside: Callable[[], Any] | None = 
     """
     work = [(table_numbers(t), partial(write_csv, *t)) for t in tables] + list(tasks)
     order = [run for _, run in sorted(work, key=lambda w: w[0], reverse=True)]  # largest first: all end together
-    jobs = worker_count(jobs, sum(w for w, _ in work) >= PARALLEL_MIN_NUMBERS, len(work))
+    jobs = _jobs_for([w for w, _ in work], jobs)
     if jobs == 1:
         done = alongside() if alongside is not None else None
         for run in order:
