@@ -80,3 +80,38 @@ def test_a_figure_whose_labels_would_be_clipped_is_laid_out_again(tmp_path, monk
     save_figure(fig, tmp_path / "b.png", check_layout=True)
     assert not layout_clips(fig)  # laid out by tight_layout, saved again
     close(fig)
+
+
+def test_a_band_spectrum_is_labelled_at_the_octave_nominal_centres_without_minor_ticks(tmp_path):
+    from railexu.export.figures import band_levels_plot
+
+    # one-third-octave bands 12.5 Hz .. 5 kHz (exact centres 10^(n/10) kHz, n = -19 .. 7)
+    centres = 1000.0 * 10.0 ** (np.arange(-19, 8) / 10.0)
+    fig, ax = plt.subplots()
+    band_levels_plot(ax, centres, np.full(centres.size, 60.0), 40.0)
+    fig.canvas.draw()
+    # IEC 61260-1 nominal octave centres inside the drawn span 11.2 .. 5.6 kHz (band edges), read
+    # from its table, not computed
+    expected = [16, 31.5, 63, 125, 250, 500, 1000, 2000, 4000]
+    np.testing.assert_allclose(ax.get_xticks(), expected)
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["16", "31.5", "63", "125", "250", "500", "1k",
+                                                            "2k", "4k"]
+    assert len(ax.get_xticks(minor=True)) == 0
+    lo, hi = ax.get_xlim()  # the axis spans exactly the bands drawn
+    assert lo == pytest.approx(centres[0] * 10 ** -0.05) and hi == pytest.approx(centres[-1] * 10 ** 0.05)
+    plt.close(fig)
+
+
+def test_a_saved_png_is_the_same_picture_at_any_compression(tmp_path, monkeypatch):
+    from matplotlib.image import imread
+
+    from railexu.export import figures
+
+    pictures = []
+    for level in (1, 9):
+        monkeypatch.setattr(figures, "PNG_COMPRESS_LEVEL", level)
+        fig, ax = plt.subplots(figsize=(3.0, 2.0))
+        ax.plot([0.0, 1.0], [0.0, 1.0])
+        pictures.append(imread(save_figure(fig, tmp_path / f"level{level}.png")[0]))
+    np.testing.assert_array_equal(pictures[0], pictures[1])  # zlib is lossless: only the size differs
+    assert (tmp_path / "level1.png").stat().st_size > (tmp_path / "level9.png").stat().st_size

@@ -7,6 +7,8 @@ from pathlib import Path
 import matplotlib
 import numpy as np
 
+from railexu.bands import band_centre, nominal_centre
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
@@ -14,6 +16,10 @@ LABELS = {"nonlinear": "nonlinear Hertz", "linear": "linearised Hertz", "winkler
 
 #: Resolution the figures are saved at, dots per inch.
 DPI = 130
+
+#: zlib level of the PNG files: 1 (fastest) writes a run figure in some 17 ms less than the default
+#: 6, for files some 15 % larger (44 kB against 38 kB for the contact-force spectrum).
+PNG_COMPRESS_LEVEL = 1
 
 
 def save_figure(fig, path: Path | list[Path], dpi: int = DPI, *, check_layout: bool = False) -> list[Path]:
@@ -26,13 +32,19 @@ def save_figure(fig, path: Path | list[Path], dpi: int = DPI, *, check_layout: b
     if check_layout:
         fig.set_dpi(dpi)  # drawn at the dpi it is saved at: the check reuses the draw's text layout
     for p in paths:
-        fig.savefig(p, dpi=dpi)
+        _save(fig, p, dpi)
     if check_layout and layout_clips(fig):
         fig.tight_layout()
         for p in paths:
-            fig.savefig(p, dpi=dpi)
+            _save(fig, p, dpi)
     plt.close(fig)
     return paths
+
+
+def _save(fig, path: Path, dpi: int) -> None:
+    """``fig.savefig``, a PNG at :data:`PNG_COMPRESS_LEVEL`."""
+    png = Path(path).suffix.lower() == ".png"
+    fig.savefig(path, dpi=dpi, **({"pil_kwargs": {"compress_level": PNG_COMPRESS_LEVEL}} if png else {}))
 
 
 def margins_layout(fig, *, left_in: float = 0.8, right_in: float = 0.2, bottom_in: float = 0.5,
@@ -165,9 +177,26 @@ def band_levels_plot(ax, centres_Hz: np.ndarray, levels_dB: np.ndarray, floor_dB
     ax.fill_between(edges, floor_dB, np.where(np.isfinite(values), values, floor_dB), step="post",
                     color=line.get_color(), alpha=0.12, lw=0)
     ax.set_xscale("log")
+    octave_ticks(ax, float(edges[0]), float(edges[-1]))
     top = max(float(np.nanmax(levels)) if np.any(np.isfinite(levels)) else floor_dB, ax.get_ylim()[1] - 5.0)
     ax.set_ylim(floor_dB, max(top + 5.0, floor_dB + 10.0))
-    ax.grid(alpha=0.3, which="both")
+    ax.grid(alpha=0.3)
+
+
+def octave_ticks(ax, low_Hz: float, high_Hz: float) -> None:
+    """Label a logarithmic frequency axis spanning ``low_Hz`` .. ``high_Hz`` at the octave bands'
+    nominal centres (IEC 61260-1: 1, 2, 4, 8, 16, 31.5, 63, 125, ... Hz; "1k" for 1000 Hz), no minor
+    ticks: the labels a band spectrum is read by, and a tenth of the ticks matplotlib's log axis
+    makes (most of a spectrum figure's drawing time)."""
+    from matplotlib.ticker import FixedFormatter, FixedLocator, NullLocator
+
+    low_n, high_n = (10.0 * math.log10(f / 1000.0) for f in (low_Hz, high_Hz))  # band numbers, 0 at 1 kHz
+    numbers = np.arange(math.ceil(low_n / 3.0) * 3, math.floor(high_n / 3.0) * 3 + 1, 3)
+    centres = [nominal_centre(float(band_centre(n))) for n in numbers]
+    ax.xaxis.set_major_locator(FixedLocator(centres))
+    ax.xaxis.set_major_formatter(FixedFormatter([f"{c / 1000:g}k" if c >= 1000 else f"{c:g}" for c in centres]))
+    ax.xaxis.set_minor_locator(NullLocator())
+    ax.set_xlim(low_Hz, high_Hz)
 
 
 def shade_settling(ax, settling_s: float, start_s: float) -> None:
