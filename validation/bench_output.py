@@ -2,10 +2,13 @@
 
 Two cases of the built-in single-wheel scenario (railexu/data/harmonic.toml, nonlinear Hertz, step
 1e-5 s): 1 s of one wheel, and 16 wheels (a row of 16 wheelsets) for 0.5 s. For each, in this
-process: the Exudyn solve (the solver's own wall time), the stored histories (decimation + CSV or
-HDF5, summary.json: everything write_run does but the figures) and the figures; and, in a fresh
-process, ``railexu run`` end to end (imports included). Ratios are against the solve of the same
-run, so a shared machine's load cancels out as far as it can.
+process: the Exudyn solve (the solver's own wall time); write_run in one process (RAILEXU_JOBS=1),
+split into the stored histories (decimation + CSV or HDF5, summary.json: everything write_run does
+but the figures) and the figures; write_run's wall time as ``railexu run`` writes (figures and
+tables shared among the processors); and, in a fresh process, ``railexu run`` end to end (imports
+included). Ratios are against the solve of the same run, so a shared machine's load cancels out as
+far as it can. Also printed: matplotlib's floor, an empty axes of the contact-force figure's size
+saved as PNG, against the one-wheel solve.
 
     python -m validation.bench_output                       # this checkout
     PYTHONPATH=/path/to/other/checkout python validation/bench_output.py   # another version
@@ -58,7 +61,9 @@ def toml_text(data: dict) -> str:
 
 
 def time_in_process(data: dict) -> dict[str, float]:
-    """solver, stored histories (write_run less figures), figures, s; best of two runs."""
+    """solver, stored histories (write_run less figures), figures, s, with ``RAILEXU_JOBS=1`` (one
+    process: the split); and ``written``: write_run's wall time as ``railexu run`` writes (its
+    figures and tables shared among the processors where it shares them); best of two runs each."""
     import railexu.export.run as run_module
     from railexu.export.run import write_run
     from railexu.runner import run_scenario
@@ -75,29 +80,40 @@ def time_in_process(data: dict) -> dict[str, float]:
                 spent["figures"] += time.perf_counter() - start
         return wrapper
 
-    originals = {name: getattr(run_module, name) for name in FIGURES if hasattr(run_module, name)}
-    for name, function in originals.items():
-        setattr(run_module, name, timed(function))
-    best: dict[str, float] = {}
-    try:
-        for attempt in range(2):  # the first also pays the one-time imports and filter design
-            outcome = run_scenario(parse_scenario(data))
-            solver = sum(r.wall_time for r in outcome.results.values())
-            spent["figures"] = 0.0
+    def write(outcome, jobs: str | None) -> tuple[float, int]:
+        before = os.environ.get("RAILEXU_JOBS")
+        if jobs is not None:
+            os.environ["RAILEXU_JOBS"] = jobs
+        try:
             with tempfile.TemporaryDirectory() as tmp:
                 start = time.perf_counter()
                 write_run(outcome, Path(tmp) / "out")
-                writing = time.perf_counter() - start
+                elapsed = time.perf_counter() - start
                 size = sum(p.stat().st_size for p in (Path(tmp) / "out").rglob("*") if p.is_file())
-            row = {"solver": solver, "histories": writing - spent["figures"], "figures": spent["figures"],
-                   "bytes": size}
-            if attempt == 0:
-                best = row
+        finally:
+            if before is None:
+                os.environ.pop("RAILEXU_JOBS", None)
             else:
-                best = {k: min(best[k], row[k]) for k in row}
-    finally:
+                os.environ["RAILEXU_JOBS"] = before
+        return elapsed, size
+
+    originals = {name: getattr(run_module, name) for name in FIGURES if hasattr(run_module, name)}
+    best: dict[str, float] = {}
+    for attempt in range(2):  # the first also pays the one-time imports and filter design
+        outcome = run_scenario(parse_scenario(data))
+        solver = sum(r.wall_time for r in outcome.results.values())
+        spent["figures"] = 0.0
         for name, function in originals.items():
-            setattr(run_module, name, function)
+            setattr(run_module, name, timed(function))
+        try:
+            serial, size = write("1")
+        finally:
+            for name, function in originals.items():
+                setattr(run_module, name, function)
+        written, _ = write(None)
+        row = {"solver": solver, "histories": serial - spent["figures"], "figures": spent["figures"],
+               "written": written, "bytes": size}
+        best = row if attempt == 0 else {k: min(best[k], row[k]) for k in row}
     return best
 
 
@@ -125,6 +141,27 @@ def time_help() -> float:
     return best
 
 
+def time_empty_figure() -> float:
+    """An empty 7 x 2.6 in axes (the contact-force figure's size) saved as PNG at the figures' dpi,
+    best of five, s: what any matplotlib figure costs at least."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from railexu.export import figures
+
+    best = float("inf")
+    with tempfile.TemporaryDirectory() as tmp:
+        for _ in range(5):
+            start = time.perf_counter()
+            fig, _ax = plt.subplots(figsize=(7.0, 2.6))
+            fig.savefig(Path(tmp) / "empty.png", dpi=getattr(figures, "DPI", 130))
+            plt.close(fig)
+            best = min(best, time.perf_counter() - start)
+    return best
+
+
 def main(argv: list[str] | None = None) -> None:
     """Print the table of both cases (and the HDF5 format where this version has it)."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -137,8 +174,10 @@ def main(argv: list[str] | None = None) -> None:
     print(f"railexu --help: {time_help():.3f} s")
     formats = [(None, True)] + ([("hdf5", True)] if args.hdf5 else []) + \
         ([("csv", False)] if args.without_figures else [])
+    print("histories, figures: write_run in one process (RAILEXU_JOBS=1); written: write_run as railexu run "
+          "writes (figures and tables shared among the processors)")
     print(f"{'case':26s} {'format':17s} {'solver s':>9s} {'histories s':>12s} {'figures s':>10s} "
-          f"{'exports/solver':>15s} {'MB':>7s} {'railexu run s':>14s}")
+          f"{'one process':>12s} {'written s':>10s} {'written/solver':>15s} {'MB':>7s} {'railexu run s':>14s}")
     for wheels, duration in ((1, 1.0), (16, 0.5)):
         for fmt, figures in formats:
             data = case_data(wheels, duration, fmt, figures)
@@ -146,8 +185,12 @@ def main(argv: list[str] | None = None) -> None:
             total = time_end_to_end(data)
             exports = row["histories"] + row["figures"]
             label = (fmt or "csv") + ("" if figures else ", no figures")
+            if wheels == 1 and figures and fmt is None:
+                floor = time_empty_figure()
+                print(f"(an empty axes saved as PNG: {floor:.3f} s, {floor / row['solver']:.0%} of this solve)")
             print(f"{f'{wheels} wheel(s) x {duration:g} s':26s} {label:17s} {row['solver']:9.3f} "
-                  f"{row['histories']:12.3f} {row['figures']:10.3f} {exports / row['solver']:14.0%} "
+                  f"{row['histories']:12.3f} {row['figures']:10.3f} {exports / row['solver']:11.0%} "
+                  f"{row['written']:10.3f} {row['written'] / row['solver']:14.0%} "
                   f"{row['bytes'] / 1e6:7.1f} {total:14.2f}")
 
 

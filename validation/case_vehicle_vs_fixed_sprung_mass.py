@@ -61,7 +61,7 @@ def flat_signal() -> ProfileSignal:
 def leading_contact_force(vehicle, profiles, speed: float) -> np.ndarray:
     mbs = exu.SystemContainer().AddSystem()
     ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
-    marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+    mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
     items = add_train_on_two_dof_tracks(mbs, vehicles=[vehicle], first_axle_positions=[0.0], track=TRACK,
                                         profiles=profiles, contact_model="nonlinear", hertz_constant=K_H,
                                         speed=speed, gravity=G)
