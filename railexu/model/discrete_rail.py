@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
 from railexu.model.rail_elements import deflection_shapes, element_matrices, shear_parameter
 from railexu.scenario import DiscreteTrack
@@ -149,6 +150,31 @@ def point_load_vector(track: DiscreteTrack, positions, forces, mesh: RailMesh | 
         e, xi = mesh.element_at(float(x))
         f[2 * e:2 * e + 4] -= force * hermite(xi, mesh.element_length, mesh.shear_parameter)
     return f
+
+
+def solve_static(track: DiscreteTrack, mesh: RailMesh, stiffness, weight: np.ndarray, wheels,
+                 gravity: float) -> np.ndarray:
+    """Static coordinates q (m, rad) of ``stiffness q = gravity weight + wheel loads``.
+
+    Parameters
+    ----------
+    track : DiscreteTrack
+        The track.
+    mesh : RailMesh
+        The rail's elements: the rail DOFs are the first ``2 * mesh.nodes`` of q.
+    stiffness : scipy.sparse matrix
+        K of the whole track (rail first, then what carries it), N/m.
+    weight : ndarray
+        Nodal weight per unit g, downward negative (kg).
+    wheels : sequence
+        Objects with ``position`` (m) and ``static_force`` (N, downward on the rail).
+    gravity : float
+        g, m/s^2.
+    """
+    f = gravity * weight
+    f[:2 * mesh.nodes] += point_load_vector(track, [w.position for w in wheels],
+                                            [w.static_force for w in wheels], mesh)
+    return spla.spsolve(stiffness.tocsc(), f)
 
 
 def rail_displacement(track: DiscreteTrack, rail_dofs: np.ndarray, x, mesh: RailMesh | None = None) -> np.ndarray:

@@ -73,21 +73,21 @@ from exudyn.itemInterface import (
     MarkerNodeCoordinate,
     Mass1D,
     Node1D,
-    NodeGenericODE2,
     ObjectGenericODE2,
-    SensorNode,
 )
 
-from railexu.model.discrete_contact import ContactHub, DiscreteContactPoint
-from railexu.model.discrete_rail import (
-    RailLayout,
-    RailMesh,
-    hermite,
-    point_load_vector,
-    rail_matrices,
-    rail_mesh,
-    system_matrices,
+from railexu.model.discrete_contact import DiscreteContactPoint
+from railexu.model.discrete_parts import (
+    add_blocks,
+    add_contact_points,
+    add_node_sensor,
+    checked_travel,
+    linearised_system,
+    matrix_container,
+    rail_dof,
+    unit_force_response,
 )
+from railexu.model.discrete_rail import RailMesh, rail_matrices, rail_mesh, solve_static, system_matrices
 from railexu.scenario import DiscreteTrack
 
 _OUT = exu.OutputVariableType
@@ -120,10 +120,7 @@ def static_solution(track: DiscreteTrack, wheels: Sequence[Any], gravity: float,
     """
     mesh = mesh or rail_mesh(track)
     _, k, _, weight = system_matrices(track, mesh)
-    f = gravity * weight
-    f[:2 * mesh.nodes] += point_load_vector(track, [w.position for w in wheels],
-                                            [w.static_force for w in wheels], mesh)
-    return spla.spsolve(k.tocsc(), f)
+    return solve_static(track, mesh, k, weight, wheels, gravity)
 
 
 @dataclass(kw_only=True)
@@ -175,19 +172,6 @@ class DiscreteTrackItems:
         return self.layout.locate(beam_node)
 
 
-def _sparse_settings() -> exu.SimulationSettings:
-    """Settings with the sparse linear solver (for ComputeLinearizedSystem of a rail of 1e3 DOF)."""
-    settings = exu.SimulationSettings()
-    settings.linearSolver.solverType = exu.LinearSolverType.EigenSparse
-    return settings
-
-
-def _matrix(a) -> exu.MatrixContainer:
-    container = exu.MatrixContainer()
-    container.SetWithSparseMatrix(a.tocsr())
-    return container
-
-
 def add_discrete_track(mbs, track: DiscreteTrack, *, ground_marker: int, gravity: float,
                        wheels: Sequence[Any] = (), speed: float = 0.0, receiver_position: float | None = None,
                        travel: float | None = None, end_clearance: float = 3.0,
@@ -233,37 +217,17 @@ def add_discrete_track(mbs, track: DiscreteTrack, *, ground_marker: int, gravity
     if receiver_position is None:
         receiver_position = 0.5 * length
     receiver_node = int(round(receiver_position / h))
-    for label, x in [("receiver", receiver_position)] + [(f"wheel {i}", w.position) for i, w in enumerate(wheels)]:
-        if not end_clearance <= x <= length - end_clearance:
-            raise ValueError(f"{label} at x = {x} m is within {end_clearance} m of a rail end "
-                             f"(rail from 0 to {length} m: add sleepers)")
-    if travel is None:
-        travel = max(length - end_clearance - w.position for w in wheels) if wheels else 0.0
-    travel = float(travel) if speed >= 0 else -abs(float(travel))
-    for i, w in enumerate(wheels):
-        if not end_clearance <= w.position + travel <= length - end_clearance and wheels:
-            if w.position + travel > length - end_clearance:
-                raise ValueError(f"wheel {i} would roll to x = {w.position + travel} m, within "
-                                 f"{end_clearance} m of the rail end at {length} m: add sleepers or shorten the run")
-
+    travel = checked_travel(length, wheels, speed, receiver_position, travel, end_clearance)
     static = static_solution(track, wheels, gravity, mesh)
     nr = 2 * mesh.nodes
     # blocks: one sleeper span each, the receiver node alone
     ne = int(track.elements_per_span)
-    starts = set(range(0, mesh.nodes, ne)) | {receiver_node, receiver_node + 1}
-    starts = sorted(s for s in starts if 0 <= s < mesh.nodes)
-    blocks, block_of_node = [], np.zeros(mesh.nodes, dtype=np.int64)
-    for b, first in enumerate(starts):
-        last = starts[b + 1] if b + 1 < len(starts) else mesh.nodes
-        init = list(static[2 * first:2 * last])
-        blocks.append(mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * len(init), initialCoordinates=init,
-                                                  initialCoordinates_t=[0.0] * len(init),
-                                                  numberOfODE2Coordinates=len(init))))
-        block_of_node[first:last] = b
-    layout = RailLayout(blocks=blocks, block_first=starts, block_of_node=block_of_node)
+    layout = add_blocks(mbs, static, set(range(0, mesh.nodes, ne)) | {receiver_node, receiver_node + 1}, mesh.nodes)
+    blocks = layout.blocks
     mass, stiffness, damping, weight = rail_matrices(track, mesh)
-    rail = mbs.AddObject(ObjectGenericODE2(nodeNumbers=blocks, massMatrix=_matrix(mass),
-                                           stiffnessMatrix=_matrix(stiffness), dampingMatrix=_matrix(damping),
+    rail = mbs.AddObject(ObjectGenericODE2(nodeNumbers=blocks, massMatrix=matrix_container(mass),
+                                           stiffnessMatrix=matrix_container(stiffness),
+                                           dampingMatrix=matrix_container(damping),
                                            forceVector=list(gravity * weight)))
     sleeper_nodes, sleeper_masses, pads, ballast, loads = [], [], [], [], []
     for n, beam_node in enumerate(mesh.sleeper_nodes):
@@ -282,33 +246,16 @@ def add_discrete_track(mbs, track: DiscreteTrack, *, ground_marker: int, gravity
         if gravity:
             loads.append(mbs.AddLoad(LoadCoordinate(markerNumber=marker, load=-track.sleeper_mass * gravity)))
         sleeper_nodes.append(node)
-    contact_points = []
-    if contact_coupling == "implicit":
-        hub = ContactHub(mesh, layout)
-    elif contact_coupling == "predicted":
-        from railexu.model.discrete_predicted import PredictedContactHub
-
-        hub = PredictedContactHub(mesh, layout)
-    else:
-        raise ValueError(f"contact_coupling must be 'implicit' or 'predicted', not {contact_coupling!r}")
-    for w in wheels:
-        e, xi = mesh.element_at(w.position)
-        static_w = float(hermite(xi, h, mesh.shear_parameter) @ static[2 * e:2 * e + 4])
-        contact_points.append(DiscreteContactPoint(hub=hub, position=w.position, speed=speed, travel=travel,
-                                                   static_rail_displacement=static_w))
-    receiver_block = blocks[int(block_of_node[receiver_node])]
+    contact_points = add_contact_points(mesh, layout, wheels, static, speed=speed, travel=travel,
+                                        contact_coupling=contact_coupling)
+    receiver_block = blocks[int(layout.block_of_node[receiver_node])]
     receiver_sleeper = int(np.argmin(np.abs(track.sleeper_positions() - receiver_node * h)))
-
-    def node_sensor(node, variable):
-        return mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True, writeToFile=False,
-                                        outputVariableType=variable))
-
     sensors = {
-        "receiver_displacement": node_sensor(receiver_block, _OUT.Coordinates),
-        "receiver_velocity": node_sensor(receiver_block, _OUT.Coordinates_t),
-        "receiver_acceleration": node_sensor(receiver_block, _OUT.Coordinates_tt),
-        "sleeper_displacement": node_sensor(sleeper_nodes[receiver_sleeper], _OUT.Coordinates),
-        "sleeper_velocity": node_sensor(sleeper_nodes[receiver_sleeper], _OUT.Coordinates_t),
+        "receiver_displacement": add_node_sensor(mbs, receiver_block, _OUT.Coordinates),
+        "receiver_velocity": add_node_sensor(mbs, receiver_block, _OUT.Coordinates_t),
+        "receiver_acceleration": add_node_sensor(mbs, receiver_block, _OUT.Coordinates_tt),
+        "sleeper_displacement": add_node_sensor(mbs, sleeper_nodes[receiver_sleeper], _OUT.Coordinates),
+        "sleeper_velocity": add_node_sensor(mbs, sleeper_nodes[receiver_sleeper], _OUT.Coordinates_t),
     }
     return DiscreteTrackItems(mesh=mesh, rail=rail, rail_blocks=blocks, sleeper_nodes=sleeper_nodes,
                               sleeper_masses=sleeper_masses, pads=pads, ballast=ballast, sleeper_loads=loads,
@@ -331,26 +278,9 @@ def model_receptance(mbs, items: DiscreteTrackItems, frequency, force_position: 
         Complex displacement per unit force in the direction of the force, shape
         ``(len(frequency), len(response_positions))``.
     """
-    import scipy.sparse as sp
-
-    m, k, d = mbs.ComputeLinearizedSystem(_sparse_settings())
-    m, k, d = sp.csc_matrix(m), sp.csc_matrix(k), sp.csc_matrix(d)
-    h = items.mesh.element_length
-
-    def dof(x):
-        block, c = items.rail_coordinate(int(round(x / h)))
-        return mbs.GetNodeODE2Index(block) + c
-
-    f_dof = dof(force_position)
-    r_dofs = [dof(x) for x in np.atleast_1d(response_positions)]
-    out = []
-    for f in np.atleast_1d(frequency):
-        omega = 2.0 * np.pi * f
-        rhs = np.zeros(k.shape[0], dtype=complex)
-        rhs[f_dof] = 1.0
-        x = spla.spsolve((k + 1j * omega * d - omega**2 * m).tocsc(), rhs)
-        out.append(x[r_dofs])
-    return np.array(out)
+    m, k, d = linearised_system(mbs)
+    return unit_force_response(m, k, d, frequency, rail_dof(mbs, items, force_position),
+                               [rail_dof(mbs, items, x) for x in np.atleast_1d(response_positions)])
 
 
 @dataclass(kw_only=True)
@@ -425,17 +355,8 @@ def point_receptances(mbs, items: DiscreteTrackItems, frequency, positions) -> n
     ndarray
         Complex, shape ``(len(frequency), len(positions))``.
     """
-    import scipy.sparse as sp
-
-    m, k, d = mbs.ComputeLinearizedSystem(_sparse_settings())
-    m, k, d = sp.csc_matrix(m), sp.csc_matrix(k), sp.csc_matrix(d)
-    h = items.mesh.element_length
-
-    def dof(x):
-        block, c = items.rail_coordinate(int(round(x / h)))
-        return mbs.GetNodeODE2Index(block) + c
-
-    dofs = [dof(x) for x in positions]
+    m, k, d = linearised_system(mbs)
+    dofs = [rail_dof(mbs, items, x) for x in positions]
     rhs = np.zeros((k.shape[0], len(dofs)), dtype=complex)
     rhs[dofs, np.arange(len(dofs))] = 1.0
     out = []

@@ -53,11 +53,20 @@ from typing import Any
 import exudyn as exu
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
-from exudyn.itemInterface import NodeGenericODE2, ObjectGenericODE2, SensorNode
+from exudyn.itemInterface import ObjectGenericODE2
 
-from railexu.model.discrete_contact import ContactHub, DiscreteContactPoint
-from railexu.model.discrete_rail import RailLayout, RailMesh, hermite, point_load_vector, rail_matrices, rail_mesh
+from railexu.model.discrete_contact import DiscreteContactPoint
+from railexu.model.discrete_parts import (
+    add_blocks,
+    add_contact_points,
+    add_node_sensor,
+    checked_travel,
+    linearised_system,
+    matrix_container,
+    rail_dof,
+    unit_force_response,
+)
+from railexu.model.discrete_rail import RailMesh, rail_matrices, rail_mesh, solve_static
 from railexu.model.rail_elements import element_matrices
 from railexu.track.discrete import DiscreteTrack
 from railexu.track.slab import FloatingSlab
@@ -181,10 +190,7 @@ def floating_slab_static_solution(track: DiscreteTrack, slab: FloatingSlab, whee
     mesh = mesh or rail_mesh(track)
     slabs = slabs or slab_mesh(track, slab)
     _, k, _, weight = floating_slab_matrices(track, slab, mesh, slabs)
-    f = gravity * weight
-    f[:2 * mesh.nodes] += point_load_vector(track, [w.position for w in wheels],
-                                            [w.static_force for w in wheels], mesh)
-    return spla.spsolve(k.tocsc(), f)
+    return solve_static(track, mesh, k, weight, wheels, gravity)
 
 
 @dataclass(kw_only=True)
@@ -234,24 +240,6 @@ class FloatingSlabItems:
         return self.slab_layout.locate(slab_node)
 
 
-def _blocks(mbs, initial: np.ndarray, starts: list[int], nodes: int) -> RailLayout:
-    blocks, block_of_node = [], np.zeros(nodes, dtype=np.int64)
-    for b, first in enumerate(starts):
-        last = starts[b + 1] if b + 1 < len(starts) else nodes
-        init = list(initial[2 * first:2 * last])
-        blocks.append(mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * len(init), initialCoordinates=init,
-                                                  initialCoordinates_t=[0.0] * len(init),
-                                                  numberOfODE2Coordinates=len(init))))
-        block_of_node[first:last] = b
-    return RailLayout(blocks=blocks, block_first=starts, block_of_node=block_of_node)
-
-
-def _matrix(a) -> exu.MatrixContainer:
-    container = exu.MatrixContainer()
-    container.SetWithSparseMatrix(a.tocsr())
-    return container
-
-
 def add_floating_slab_track(mbs, track: DiscreteTrack, slab: FloatingSlab, *, gravity: float,
                             wheels: Sequence[Any] = (), speed: float = 0.0, receiver_position: float | None = None,
                             travel: float | None = None, end_clearance: float = 3.0,
@@ -273,17 +261,7 @@ def add_floating_slab_track(mbs, track: DiscreteTrack, slab: FloatingSlab, *, gr
     length, h = track.length, mesh.element_length
     if receiver_position is None:
         receiver_position = 0.5 * length
-    for label, x in [("receiver", receiver_position)] + [(f"wheel {i}", w.position) for i, w in enumerate(wheels)]:
-        if not end_clearance <= x <= length - end_clearance:
-            raise ValueError(f"{label} at x = {x} m is within {end_clearance} m of a rail end "
-                             f"(rail from 0 to {length} m: add sleepers)")
-    if travel is None:
-        travel = max(length - end_clearance - w.position for w in wheels) if wheels else 0.0
-    travel = float(travel) if speed >= 0 else -abs(float(travel))
-    for i, w in enumerate(wheels):
-        if w.position + travel > length - end_clearance:
-            raise ValueError(f"wheel {i} would roll to x = {w.position + travel} m, within "
-                             f"{end_clearance} m of the rail end at {length} m: add sleepers or shorten the run")
+    travel = checked_travel(length, wheels, speed, receiver_position, travel, end_clearance)
     receiver_node = int(round(receiver_position / h))
     slab_receiver = slabs.node_at(receiver_node * h)
     static = floating_slab_static_solution(track, slab, wheels, gravity, mesh, slabs)
@@ -291,43 +269,26 @@ def add_floating_slab_track(mbs, track: DiscreteTrack, slab: FloatingSlab, *, gr
 
     ne = int(track.elements_per_span)
     starts = set(range(0, mesh.nodes, ne)) | {receiver_node, receiver_node + 1}
-    layout = _blocks(mbs, static[:nr], sorted(s for s in starts if 0 <= s < mesh.nodes), mesh.nodes)
+    layout = add_blocks(mbs, static[:nr], starts, mesh.nodes)
     ns = int(slab.elements_per_span)
     slab_starts = set(range(0, slabs.nodes, ns)) | set(int(s) for s in slabs.segment_first) \
         | {slab_receiver, slab_receiver + 1}
-    slab_layout = _blocks(mbs, static[nr:], sorted(s for s in slab_starts if 0 <= s < slabs.nodes), slabs.nodes)
+    slab_layout = add_blocks(mbs, static[nr:], slab_starts, slabs.nodes)
     mass, stiffness, damping, weight = floating_slab_matrices(track, slab, mesh, slabs)
     track_object = mbs.AddObject(ObjectGenericODE2(nodeNumbers=layout.blocks + slab_layout.blocks,
-                                                   massMatrix=_matrix(mass), stiffnessMatrix=_matrix(stiffness),
-                                                   dampingMatrix=_matrix(damping),
+                                                   massMatrix=matrix_container(mass), stiffnessMatrix=matrix_container(stiffness),
+                                                   dampingMatrix=matrix_container(damping),
                                                    forceVector=list(gravity * weight)))
-    if contact_coupling == "implicit":
-        hub = ContactHub(mesh, layout)
-    elif contact_coupling == "predicted":
-        from railexu.model.discrete_predicted import PredictedContactHub
-
-        hub = PredictedContactHub(mesh, layout)
-    else:
-        raise ValueError(f"contact_coupling must be 'implicit' or 'predicted', not {contact_coupling!r}")
-    contact_points = []
-    for w in wheels:
-        e, xi = mesh.element_at(w.position)
-        static_w = float(hermite(xi, h, mesh.shear_parameter) @ static[2 * e:2 * e + 4])
-        contact_points.append(DiscreteContactPoint(hub=hub, position=w.position, speed=speed, travel=travel,
-                                                   static_rail_displacement=static_w))
-
-    def node_sensor(node, variable):
-        return mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True, writeToFile=False,
-                                        outputVariableType=variable))
-
+    contact_points = add_contact_points(mesh, layout, wheels, static, speed=speed, travel=travel,
+                                        contact_coupling=contact_coupling)
     rail_block = layout.blocks[int(layout.block_of_node[receiver_node])]
     slab_block = slab_layout.blocks[int(slab_layout.block_of_node[slab_receiver])]
     sensors = {
-        "receiver_displacement": node_sensor(rail_block, _OUT.Coordinates),
-        "receiver_velocity": node_sensor(rail_block, _OUT.Coordinates_t),
-        "receiver_acceleration": node_sensor(rail_block, _OUT.Coordinates_tt),
-        "slab_displacement": node_sensor(slab_block, _OUT.Coordinates),
-        "slab_velocity": node_sensor(slab_block, _OUT.Coordinates_t),
+        "receiver_displacement": add_node_sensor(mbs, rail_block, _OUT.Coordinates),
+        "receiver_velocity": add_node_sensor(mbs, rail_block, _OUT.Coordinates_t),
+        "receiver_acceleration": add_node_sensor(mbs, rail_block, _OUT.Coordinates_tt),
+        "slab_displacement": add_node_sensor(mbs, slab_block, _OUT.Coordinates),
+        "slab_velocity": add_node_sensor(mbs, slab_block, _OUT.Coordinates_t),
     }
     return FloatingSlabItems(mesh=mesh, slab_mesh=slabs, track_object=track_object, rail_blocks=layout.blocks,
                              slab_blocks=slab_layout.blocks, contact_points=contact_points,
@@ -356,25 +317,13 @@ def model_slab_response(mbs, items: FloatingSlabItems, frequency, force_position
     displacements in the force's direction at ``response_positions`` (m, rail nodes; the slab node
     at the same x). Returns two arrays of shape ``(len(frequency), len(response_positions))``.
     """
-    from railexu.model.discrete_track import _sparse_settings
-
-    m, k, d = (sp.csc_matrix(a) for a in mbs.ComputeLinearizedSystem(_sparse_settings()))
+    m, k, d = linearised_system(mbs)
     h = items.mesh.element_length
-
-    def dof(coordinate):
-        block, c = coordinate
-        return mbs.GetNodeODE2Index(block) + c
-
-    f_dof = dof(items.rail_coordinate(int(round(force_position / h))))
     positions = np.atleast_1d(response_positions)
-    rail = [dof(items.rail_coordinate(int(round(x / h)))) for x in positions]
-    under = [dof(items.slab_coordinate(items.slab_mesh.node_at(round(x / h) * h))) for x in positions]
-    out_rail, out_slab = [], []
-    for f in np.atleast_1d(frequency):
-        omega = 2.0 * np.pi * f
-        rhs = np.zeros(k.shape[0], dtype=complex)
-        rhs[f_dof] = 1.0
-        x = spla.spsolve((k + 1j * omega * d - omega**2 * m).tocsc(), rhs)
-        out_rail.append(x[rail])
-        out_slab.append(x[under])
-    return np.array(out_rail), np.array(out_slab)
+    rail = [rail_dof(mbs, items, x) for x in positions]
+    under = []
+    for x in positions:
+        block, c = items.slab_coordinate(items.slab_mesh.node_at(round(x / h) * h))
+        under.append(mbs.GetNodeODE2Index(block) + c)
+    x = unit_force_response(m, k, d, frequency, rail_dof(mbs, items, force_position), rail + under)
+    return x[:, :len(rail)], x[:, len(rail):]
