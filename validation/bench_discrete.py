@@ -28,41 +28,16 @@ from pathlib import Path
 
 import exudyn as exu
 import numpy as np
-from exudyn.itemInterface import (
-    CoordinateSpringDamper,
-    LoadCoordinate,
-    MarkerNodeCoordinate,
-    Mass1D,
-    Node1D,
-    NodePointGround,
-)
+from exudyn.itemInterface import MarkerNodeCoordinate, NodePointGround
 
 from railexu.model.discrete_track import StaticWheel, add_discrete_track
-from railexu.model.joints import WheelAttachment
-from railexu.track.discrete import DiscreteTrack
+from validation.discrete_bench_setup import SPEED, STEP, TRACK, add_sprung_wheel, solver_settings
 
-esym = exu.symbolic
-HERTZ = 9.41e10                 # N/m^1.5 (reference README example)
-SPEED = 100.0 / 3.6             # m/s
-STEP = 1e-5                     # s
 AXLES = [0.0, -2.5, -17.5, -20.0]
-TRACK = DiscreteTrack(rail_bending_stiffness=6.42e6, rail_mass_per_length=60.0, rail_loss_factor=0.02,
-                      pad_stiffness=3.5e8, pad_loss_factor=0.25, sleeper_mass=162.0, sleeper_spacing=0.6,
-                      ballast_stiffness=5.0e7, ballast_loss_factor=1.0, sleepers=104)
 
 
 def settings(duration: float) -> exu.SimulationSettings:
-    s = exu.SimulationSettings()
-    s.timeIntegration.endTime = duration
-    s.timeIntegration.numberOfSteps = int(round(duration / STEP))
-    s.timeIntegration.verboseMode = 0
-    s.timeIntegration.newton.useModifiedNewton = True
-    s.timeIntegration.newton.relativeTolerance = 1e-5
-    s.timeIntegration.newton.absoluteTolerance = 1e-6    # above the round-off floor of the residual (~1e-7 N)
-    s.timeIntegration.generalizedAlpha.spectralRadius = 0.9
-    s.timeIntegration.reuseConstantMassMatrix = True
-    s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
-    s.solution.file.write = False
+    s = solver_settings(duration, int(round(duration / STEP)))
     s.solution.sensors.writePeriod = STEP
     s.show.computationTime = True
     return s
@@ -80,19 +55,10 @@ def build(with_wheels: bool, travel: float, coupling: str = "implicit"):
     items = add_discrete_track(mbs, TRACK, ground_marker=gm, gravity=9.81,
                                wheels=[StaticWheel(p, static_force) for p in positions], speed=SPEED,
                                travel=travel + 0.05, receiver_position=receiver, contact_coupling=coupling)
-    delta0 = (static_force / HERTZ) ** (2 / 3)
     keep, sensors = [], []
     for i, point in enumerate(items.contact_points):
-        y0 = point.static_rail_displacement - delta0
-        node = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialCoordinates=[y0], initialVelocities=[0.0]))
-        mbs.AddObject(Mass1D(nodeNumber=node, mass=907.0))
-        marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
-        mbs.AddObject(CoordinateSpringDamper(markerNumbers=[gm, marker], stiffness=1.2e6, damping=4e3, offset=y0))
-        mbs.AddLoad(LoadCoordinate(markerNumber=marker, load=-static_force))
-        wheel = WheelAttachment(label=f"axle {i + 1}", vehicle=0, axle=i, node=node, coordinate=0, marker=marker,
-                                position=positions[i], static_force=static_force, static_displacement=y0,
-                                unsprung_mass=907.0)
-        connector, k = point.add_connector(mbs, wheel, lambda u, t: esym.Real(HERTZ) * esym.max(u, esym.Real(0.0)) ** 1.5)
+        _connector, k = add_sprung_wheel(mbs, point, gm, label=f"axle {i + 1}", axle=i, position=positions[i],
+                                         static_force=static_force)
         keep.append(k)
     if positions:   # one sensor of every wheel's force, approach, rail and sleeper motion (as railexu runs)
         sensors.append(items.contact_points[0].hub.add_wheel_sensor(mbs, items.sleeper_nodes, TRACK.sleeper_spacing))

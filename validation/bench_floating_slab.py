@@ -19,37 +19,19 @@ import dataclasses
 import time
 
 import exudyn as exu
-from exudyn.itemInterface import (
-    CoordinateSpringDamper,
-    LoadCoordinate,
-    MarkerNodeCoordinate,
-    Mass1D,
-    Node1D,
-    NodePointGround,
-)
+from exudyn.itemInterface import MarkerNodeCoordinate, NodePointGround
 
 from railexu.model.discrete_track import StaticWheel, add_discrete_track
 from railexu.model.floating_slab import add_floating_slab_track
-from railexu.model.joints import WheelAttachment
 from railexu.track.discrete import DiscreteTrack
 from railexu.track.slab import FloatingSlab
+from validation.discrete_bench_setup import SPEED, STEP, TRACK, add_sprung_wheel, solver_settings
 
-esym = exu.symbolic
-HERTZ = 9.41e10                 # N/m^1.5 (reference README example)
-SPEED = 100.0 / 3.6             # m/s
-STEP = 1e-5                     # s
 FORCE = 80e3 + 907.0 * 9.81     # N
-TRACK = DiscreteTrack(rail_bending_stiffness=6.42e6, rail_mass_per_length=60.0, rail_loss_factor=0.02,
-                      pad_stiffness=3.5e8, pad_loss_factor=0.25, sleeper_mass=162.0, sleeper_spacing=0.6,
-                      ballast_stiffness=5.0e7, ballast_loss_factor=1.0, sleepers=104)
 TIMOSHENKO = dataclasses.replace(TRACK, beam="timoshenko", rail_shear_stiffness=0.4 * 81e9 * 76.7e-4,
                                  rail_rotary_inertia=7850.0 * 3.055e-5, elements_per_span=12)
 SLAB = FloatingSlab(slab_bending_stiffness=36e9 * 1.5 * 0.35**3 / 12, slab_mass_per_length=2500 * 1.5 * 0.35,
                     bearing_stiffness=5e6, bearing_loss_factor=0.2, slab_loss_factor=0.02)
-
-
-def hertz(u, t):
-    return esym.Real(HERTZ) * esym.max(u, esym.Real(0.0)) ** 1.5
 
 
 def run(track: DiscreteTrack, slab: FloatingSlab | None, steps: int) -> tuple[int, float]:
@@ -65,30 +47,11 @@ def run(track: DiscreteTrack, slab: FloatingSlab | None, steps: int) -> tuple[in
     else:
         items = add_floating_slab_track(mbs, track, slab, gravity=9.81, wheels=wheels, speed=SPEED, travel=travel)
     point = items.contact_points[0]
-    y0 = point.static_rail_displacement - (FORCE / HERTZ) ** (2.0 / 3.0)
-    node = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialCoordinates=[y0], initialVelocities=[0.0]))
-    mbs.AddObject(Mass1D(nodeNumber=node, mass=907.0))
-    marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
-    mbs.AddObject(CoordinateSpringDamper(markerNumbers=[gm, marker], stiffness=1.2e6, damping=4e3, offset=y0))
-    mbs.AddLoad(LoadCoordinate(markerNumber=marker, load=-FORCE))
-    wheel = WheelAttachment(label="wheel", vehicle=0, axle=0, node=node, coordinate=0, marker=marker,
-                            position=10.0, static_force=FORCE, static_displacement=y0, unsprung_mass=907.0)
-    connector, _keep = point.add_connector(mbs, wheel, hertz)
+    connector, _keep = add_sprung_wheel(mbs, point, gm, label="wheel", axle=0, position=10.0, static_force=FORCE)
     point.add_sensors(mbs, connector)
     mbs.Assemble()
-    s = exu.SimulationSettings()
-    s.timeIntegration.endTime = steps * STEP
-    s.timeIntegration.numberOfSteps = steps
-    s.timeIntegration.verboseMode = 0
-    s.timeIntegration.newton.useModifiedNewton = True
-    s.timeIntegration.newton.relativeTolerance = 1e-5
-    s.timeIntegration.newton.absoluteTolerance = 1e-6
-    s.timeIntegration.generalizedAlpha.spectralRadius = 0.9
-    s.timeIntegration.reuseConstantMassMatrix = True
-    s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
-    s.solution.file.write = False
     start = time.perf_counter()
-    mbs.SolveDynamic(s)
+    mbs.SolveDynamic(solver_settings(steps * STEP, steps))
     return len(mbs.systemData.GetODE2Coordinates()), (time.perf_counter() - start) / steps
 
 
