@@ -37,7 +37,7 @@ import exudyn as exu
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from exudyn.itemInterface import LoadCoordinate, MarkerNodeCoordinate
 
-from railexu.model.discrete_contact import ContactHub
+from railexu.model.discrete_contact import ContactHub, wheel_element
 from railexu.model.discrete_rail import RailLayout, RailMesh
 from railexu.model.rail_elements import deflection_shapes
 
@@ -179,16 +179,10 @@ class PredictedContactHub(ContactHub):
             q = mbs.systemData.GetODE2Coordinates()
             v = mbs.systemData.GetODE2Coordinates_t()
         a = mbs.systemData.GetODE2Coordinates_tt()
-        h, last, half = self.mesh.element_length, self.mesh.elements - 1, 0.5 * dt * dt
+        h, half = self.mesh.element_length, 0.5 * dt * dt
         phi = self.mesh.shear_parameter  # 0: Euler (Hermite cubics); the Timoshenko element's shapes
         for (x0, speed, yc, _law, x_min, x_max, label), state in zip(self._fast, self.loads):
-            x = x0 + speed * t
-            if x < x_min - 1e-9 or x > x_max + 1e-9:
-                raise RuntimeError(f"wheel {label!r} at x = {x:.3f} m has left its contact path "
-                                   f"[{x_min:.3f}, {x_max:.3f}] m (raise 'travel')")
-            s = x / h
-            e = min(max(int(s), 0), last)
-            xi = s - e
+            e, xi = wheel_element(self.mesh, x0 + speed * t, x_min, x_max, label)
             x2 = xi * xi
             x3 = x2 * xi
             shape = (deflection_shapes(xi, h, phi) if phi else
