@@ -11,9 +11,9 @@ spring is preloaded with the lever-rule force it carries at the static placement
 """
 from __future__ import annotations
 
-from railexu.model.vehicle_builders import _add_bogie, _Parts, _rigid_placement
-from railexu.model.vehicle_items import VehicleItems, WheelStaticDisplacements, static_displacements
-from railexu.vehicle import ArticulatedVehicle, axle_offsets, carbody_end_forces, static_wheel_loads
+from railexu.model.vehicle_builders import _add_bogies, _Parts, _rigid_placement, _wheel_statics
+from railexu.model.vehicle_items import VehicleItems, WheelStaticDisplacements
+from railexu.vehicle import ArticulatedVehicle, carbody_end_forces
 
 
 def add_articulated_vehicle(mbs, vehicle: ArticulatedVehicle, *, ground_marker: int, gravity: float,
@@ -29,13 +29,10 @@ def add_articulated_vehicle(mbs, vehicle: ArticulatedVehicle, *, ground_marker: 
     """
     items = VehicleItems(vehicle=vehicle, index=vehicle_index)
     parts = _Parts(mbs, ground_marker, gravity, items)
-    positions = list(first_axle_position + axle_offsets(vehicle))
-    forces = list(static_wheel_loads(vehicle, gravity))
-    y_wheels = static_displacements(wheel_static_displacements, forces, positions)
+    positions, forces, y_wheels = _wheel_statics(vehicle, gravity, first_axle_position, wheel_static_displacements)
     a, spacing = vehicle.axle_spacing, vehicle.bogie_spacing
     centres = [first_axle_position - 0.5 * a - j * spacing for j in range(vehicle.bogies)]
-    bogies = [_add_bogie(parts, j + 1, vehicle, centres[j], y_wheels[2 * j:2 * j + 2], positions[2 * j:2 * j + 2],
-                         forces[2 * j:2 * j + 2], (2 * j, 2 * j + 1), vehicle.bogie) for j in range(vehicle.bogies)]
+    bogies = _add_bogies(parts, vehicle, centres, y_wheels, positions, forces)
     offset = vehicle.carbody.centre_of_mass_offset
     pivots = [0.5 * spacing - offset, -0.5 * spacing - offset]  # m from a carbody's centre of mass
     ends = carbody_end_forces(vehicle, gravity)

@@ -139,6 +139,22 @@ def _rigid_placement(y_front: float, y_rear: float, d_front: float, d_rear: floa
     return y_front - d_front * s, math.asin(s)
 
 
+def _wheel_statics(vehicle, gravity: float, first_axle_position: float,
+                   wheel_static_displacements: WheelStaticDisplacements) -> tuple[list, list, list]:
+    """Each wheel's position at t = 0 (m), static contact force (N, the lever rule) and static
+    displacement (m), in axle order."""
+    positions = list(first_axle_position + axle_offsets(vehicle))
+    forces = list(static_wheel_loads(vehicle, gravity))
+    return positions, forces, static_displacements(wheel_static_displacements, forces, positions)
+
+
+def _add_bogies(parts: _Parts, vehicle, centres: list[float], y_wheels: list[float], positions: list[float],
+                forces: list[float]) -> list[BodyItems]:
+    """One ``vehicle.bogie`` frame with two wheels at each of ``centres`` (m), axles 2 j and 2 j + 1."""
+    return [_add_bogie(parts, j + 1, vehicle, centres[j], y_wheels[2 * j:2 * j + 2], positions[2 * j:2 * j + 2],
+                       forces[2 * j:2 * j + 2], (2 * j, 2 * j + 1), vehicle.bogie) for j in range(len(centres))]
+
+
 def _add_bogie(parts: _Parts, index: int, vehicle, x_centre: float, y_wheels: list[float],
                positions: list[float], forces: list[float], axles: tuple[int, int], frame) -> BodyItems:
     a = vehicle.axle_spacing
@@ -183,13 +199,10 @@ def add_full_vehicle(mbs, vehicle: FullVehicle, *, ground_marker: int, gravity: 
     """
     items = VehicleItems(vehicle=vehicle, index=vehicle_index)
     parts = _Parts(mbs, ground_marker, gravity, items)
-    positions = list(first_axle_position + axle_offsets(vehicle))
-    forces = list(static_wheel_loads(vehicle, gravity))
-    y_wheels = static_displacements(wheel_static_displacements, forces, positions)
+    positions, forces, y_wheels = _wheel_statics(vehicle, gravity, first_axle_position, wheel_static_displacements)
     a, spacing = vehicle.axle_spacing, vehicle.bogie_spacing
     centres = [first_axle_position - 0.5 * a, first_axle_position - 0.5 * a - spacing]
-    bogies = [_add_bogie(parts, j + 1, vehicle, centres[j], y_wheels[2 * j:2 * j + 2], positions[2 * j:2 * j + 2],
-                         forces[2 * j:2 * j + 2], (2 * j, 2 * j + 1), vehicle.bogie) for j in range(2)]
+    bogies = _add_bogies(parts, vehicle, centres, y_wheels, positions, forces)
     offset = vehicle.carbody.centre_of_mass_offset
     midpoint = first_axle_position - 0.5 * a - 0.5 * spacing
     pivots = [0.5 * spacing - offset, -0.5 * spacing - offset]  # m from the carbody's centre of mass
@@ -215,9 +228,7 @@ def add_bogie_vehicle(mbs, vehicle: BogieVehicle, *, ground_marker: int, gravity
     Parameters as :func:`add_full_vehicle`."""
     items = VehicleItems(vehicle=vehicle, index=vehicle_index)
     parts = _Parts(mbs, ground_marker, gravity, items)
-    positions = list(first_axle_position + axle_offsets(vehicle))
-    forces = list(static_wheel_loads(vehicle, gravity))
-    y_wheels = static_displacements(wheel_static_displacements, forces, positions)
+    positions, forces, y_wheels = _wheel_statics(vehicle, gravity, first_axle_position, wheel_static_displacements)
     bogie = _add_bogie(parts, 1, vehicle, first_axle_position - 0.5 * vehicle.axle_spacing, y_wheels, positions,
                        forces, (0, 1), vehicle.frame)
     # the fixed carbody: the ground node, at the height that leaves the secondary its static force
