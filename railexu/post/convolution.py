@@ -272,27 +272,27 @@ def receiver_velocity(time: np.ndarray, forces: np.ndarray, positions: np.ndarra
         raise ValueError("time must be uniformly sampled")
     duration = time[-1] - time[0]
     dt = kernel.time_step
-    n_fine = int(np.floor(duration / dt + 1e-9)) + 1
-    t_fine = time[0] + dt * np.arange(n_fine)
-    f_fine = resample(forces, step_in, dt, n_fine)
-    xi_fine = receiver_position - np.stack([np.interp(t_fine, time, p) for p in positions])
+
+    def sampled(step: float, source: np.ndarray, source_step: float):
+        """On the grid of ``step`` (s) over the record: its number of samples, the forces ``source``
+        (sampled at ``source_step``) resampled to it, and each wheel's distance to the receiver (m)."""
+        n = int(np.floor(duration / step + 1e-9)) + 1
+        t = time[0] + step * np.arange(n)
+        return n, resample(source, source_step, step, n), receiver_position - np.stack([np.interp(t, time, p)
+                                                                                         for p in positions])
+
+    n_fine, f_fine, xi_fine = sampled(dt, forces, step_in)
 
     shares = _convolve_band(kernel, f_fine, xi_fine, n_fine)
     info: dict[str, Any] = {"input_step_s": step_in, "kernel_step_s": dt, "output_step_s": output_step}
     low = kernel.low_band
     if low is not None:
-        n_low = int(np.floor(duration / low.time_step + 1e-9)) + 1
-        t_low = time[0] + low.time_step * np.arange(n_low)
-        f_low = resample(f_fine, dt, low.time_step, n_low)
-        xi_low = receiver_position - np.stack([np.interp(t_low, time, p) for p in positions])
+        n_low, f_low, xi_low = sampled(low.time_step, f_fine, dt)
         shares += resample(_convolve_band(low, f_low, xi_low, n_low), low.time_step, dt, n_fine)
         info["low_band_step_s"] = low.time_step
     part = kernel.hysteretic
     if part is not None:
-        n_h = int(np.floor(duration / part.time_step + 1e-9)) + 1
-        t_h = time[0] + part.time_step * np.arange(n_h)
-        f_h = resample(f_fine, dt, part.time_step, n_h)
-        xi_h = receiver_position - np.stack([np.interp(t_h, time, p) for p in positions])
+        _, f_h, xi_h = sampled(part.time_step, f_fine, dt)
         shares += resample(_hilbert_share(part, f_h, xi_h), part.time_step, dt, n_fine)
         info["hysteretic_step_s"] = part.time_step
     n_out = int(np.floor(duration / output_step + 1e-9)) + 1
