@@ -60,10 +60,10 @@ class Run:
         mbs = self.mbs = self.SC.AddSystem()
         ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
         self.ground_marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
-        self.items = add_discrete_track(mbs, track, ground_marker=self.ground_marker, gravity=gravity,
-                                        wheels=[StaticWheel(p, static_force) for p in positions], speed=speed,
-                                        travel=speed * duration + 0.05, receiver_position=receiver_position,
-                                        contact_coupling=contact_coupling)
+        self.items = self.add_track(mbs, track, gravity=gravity,
+                                    wheels=[StaticWheel(p, static_force) for p in positions], speed=speed,
+                                    travel=speed * duration + 0.05, receiver_position=receiver_position,
+                                    contact_coupling=contact_coupling)
         laws = laws or [hertz_law] * len(positions)
         delta0 = (static_force / HERTZ) ** (2.0 / 3.0) if static_deflection is None else static_deflection
         self.wheels, self.sensors, self.keep = [], [], []
@@ -84,6 +84,10 @@ class Run:
             self.wheels.append(wheel)
         mbs.Assemble()
         self.duration = duration
+
+    def add_track(self, mbs, track, **options):
+        """The track under the wheels: here :func:`add_discrete_track` on the ground marker."""
+        return add_discrete_track(mbs, track, ground_marker=self.ground_marker, **options)
 
     def solve(self, step: float):
         settings = exu.SimulationSettings()

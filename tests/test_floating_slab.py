@@ -283,40 +283,9 @@ class SlabRun(Run):
 
     def __init__(self, track, slab, positions, duration, *, laws, static_deflection, receiver_position,
                  static_force=80e3 + 907.0 * 9.81, speed=0.0, gravity=9.81):
-        from exudyn.itemInterface import (
-            CoordinateSpringDamper,
-            LoadCoordinate,
-            MarkerNodeCoordinate,
-            Mass1D,
-            Node1D,
-            NodePointGround,
-        )
+        self.slab = slab
+        super().__init__(track, positions, speed, duration, laws=laws, static_force=static_force, gravity=gravity,
+                         static_deflection=static_deflection, receiver_position=receiver_position)
 
-        from railexu.model.joints import WheelAttachment
-
-        self.SC = exu.SystemContainer()
-        mbs = self.mbs = self.SC.AddSystem()
-        ground = mbs.AddNode(NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
-        self.ground_marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
-        self.items = add_floating_slab_track(mbs, track, slab, gravity=gravity,
-                                             wheels=[StaticWheel(p, static_force) for p in positions],
-                                             speed=speed, travel=speed * duration + 0.05,
-                                             receiver_position=receiver_position)
-        self.wheels, self.sensors, self.keep = [], [], []
-        for i, (point, law) in enumerate(zip(self.items.contact_points, laws)):
-            y0 = point.static_rail_displacement - static_deflection
-            node = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialCoordinates=[y0], initialVelocities=[0.0]))
-            mbs.AddObject(Mass1D(nodeNumber=node, mass=907.0))
-            marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
-            mbs.AddObject(CoordinateSpringDamper(markerNumbers=[self.ground_marker, marker], stiffness=1.2e6,
-                                                 damping=4e3, offset=y0))
-            mbs.AddLoad(LoadCoordinate(markerNumber=marker, load=-static_force))
-            wheel = WheelAttachment(label=f"wheel {i}", vehicle=0, axle=i, node=node, coordinate=0, marker=marker,
-                                    position=positions[i], static_force=static_force, static_displacement=y0,
-                                    unsprung_mass=907.0)
-            connector, keep = point.add_connector(mbs, wheel, law)
-            self.keep.append(keep)
-            self.sensors.append(point.add_sensors(mbs, connector))
-            self.wheels.append(wheel)
-        mbs.Assemble()
-        self.duration = duration
+    def add_track(self, mbs, track, **options):
+        return add_floating_slab_track(mbs, track, self.slab, **options)

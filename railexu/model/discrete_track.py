@@ -77,16 +77,8 @@ from exudyn.itemInterface import (
 )
 
 from railexu.model.discrete_contact import DiscreteContactPoint
-from railexu.model.discrete_parts import (
-    add_blocks,
-    add_contact_points,
-    add_node_sensor,
-    checked_travel,
-    linearised_system,
-    matrix_container,
-    rail_dof,
-    unit_force_response,
-)
+from railexu.model.discrete_parts import (add_blocks, add_contact_points, add_node_sensor, checked_travel,
+                                          linearised_system, matrix_container, rail_dof, unit_force_response)
 from railexu.model.discrete_rail import RailMesh, rail_matrices, rail_mesh, solve_static, system_matrices
 from railexu.scenario import DiscreteTrack
 

@@ -56,16 +56,8 @@ import scipy.sparse as sp
 from exudyn.itemInterface import ObjectGenericODE2
 
 from railexu.model.discrete_contact import DiscreteContactPoint
-from railexu.model.discrete_parts import (
-    add_blocks,
-    add_contact_points,
-    add_node_sensor,
-    checked_travel,
-    linearised_system,
-    matrix_container,
-    rail_dof,
-    unit_force_response,
-)
+from railexu.model.discrete_parts import (add_blocks, add_contact_points, add_node_sensor, checked_travel,
+                                          linearised_system, matrix_container, rail_dof, unit_force_response)
 from railexu.model.discrete_rail import RailMesh, rail_matrices, rail_mesh, solve_static
 from railexu.model.rail_elements import element_matrices
 from railexu.track.discrete import DiscreteTrack
