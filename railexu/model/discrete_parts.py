@@ -2,8 +2,8 @@
 (:mod:`railexu.model.discrete_track`) and the floating slab track (:mod:`railexu.model.floating_slab`).
 
 * :func:`checked_travel`: the wheels' and the receiver's clearance from the rail ends, and how far the wheels roll.
-* :func:`add_blocks`: the ``NodeGenericODE2`` blocks that hold a beam's coordinates (one span each,
-  the receiver's node a block of its own), and where each node's DOFs live in them.
+* :func:`add_blocks`: the ``NodeGenericODE2`` blocks that hold a beam's coordinates (the tracks make
+  them one span each, the receiver's node a block of its own), and where each node's DOFs live in them.
 * :func:`add_contact_points`: one moving contact per wheel, all on one hub (implicit or predicted).
 * :func:`add_node_sensor`, :func:`matrix_container`: a stored ``SensorNode``; a sparse matrix for Exudyn.
 * :func:`linearised_system`, :func:`rail_dof`, :func:`unit_force_response`: the frequency response
@@ -103,7 +103,7 @@ def add_contact_points(mesh: RailMesh, layout: RailLayout, wheels: Sequence[Any]
 
     ``static``: the track's static coordinates (rail DOFs first), m and rad; each point keeps the
     rail's static deflection under its wheel. ``speed`` m/s, ``travel`` m and ``contact_coupling``
-    (``"implicit"`` or ``"predicted"``) as in :func:`add_discrete_track`.
+    (``"implicit"`` or ``"predicted"``) as in :func:`railexu.model.discrete_track.add_discrete_track`.
     """
     if contact_coupling == "implicit":
         hub = ContactHub(mesh, layout)
@@ -133,7 +133,7 @@ def linearised_system(mbs) -> tuple:
 def rail_dof(mbs, items, x: float) -> int:
     """Index of w of the rail beam node nearest to x (m) in the assembled system's ODE2 coordinates.
 
-    ``items``: what :func:`add_discrete_track` or
+    ``items``: what :func:`~railexu.model.discrete_track.add_discrete_track` or
     :func:`~railexu.model.floating_slab.add_floating_slab_track` added (``mesh`` and ``rail_coordinate``).
     """
     block, c = items.rail_coordinate(int(round(x / items.mesh.element_length)))
