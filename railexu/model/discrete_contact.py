@@ -97,11 +97,11 @@ class ContactHub:
     def force(self, mbs, t, itemNumber, q, q_t):  # noqa: N803 (Exudyn's signature)
         # plain Python on floats: for a handful of wheels several times faster than numpy on tiny arrays
         f = np.zeros(self.size)
-        local, h, mesh = self._local_list, self.mesh.element_length, self.mesh
+        local, h, last = self._local_list, self.mesh.element_length, self.mesh.elements - 1
         phi = self.mesh.shear_parameter          # 0: Hermite cubics (Euler); Timoshenko element's shapes
         scale, half = 1.0 / (1.0 + phi), 0.5 * phi
         for x0, speed, yc, law, x_min, x_max, label in self._fast:
-            e, xi = wheel_element(mesh, x0 + speed * t, x_min, x_max, label)
+            e, xi = wheel_element(x0 + speed * t, h, last, x_min, x_max, label)
             x2 = xi * xi
             x3 = x2 * xi
             n3 = -(2.0 * x3 - 3.0 * x2 - phi * xi) * scale
@@ -143,10 +143,12 @@ class ContactHub:
             q = mbs.systemData.GetODE2Coordinates()
             if self._ltg is None:
                 self._ltg = [int(v) for v in mbs.systemData.GetObjectLTGODE2(self.item)]
-            ltg, local, h = self._ltg, self._local_list, self.mesh.element_length
+            ltg, local, h, last = self._ltg, self._local_list, self.mesh.element_length, self.mesh.elements - 1
             approach, force = [], []
             for x0, speed, yc, law, _x_min, _x_max, _label in self._fast:
-                e, xi = self.mesh.element_at(x0 + speed * t)
+                s = (x0 + speed * t) / h
+                e = min(max(int(s), 0), last)
+                xi = s - e
                 n1, n2, n3, n4 = deflection_shapes(xi, h, self.mesh.shear_parameter)
                 a, b = local[e], local[e + 1]
                 u = (n1 * q[ltg[a]] + n2 * q[ltg[a + 1]] + n3 * q[ltg[b]] + n4 * q[ltg[b + 1]] - q[ltg[yc]])
@@ -195,12 +197,14 @@ class ContactHub:
             q = mbs.systemData.GetODE2Coordinates()
             v = mbs.systemData.GetODE2Coordinates_t()
             hub.state_cache = (t, q, v)
-            local, h, d = hub._local_list, hub.mesh.element_length, sleeper_spacing
+            local, h, last, d = hub._local_list, hub.mesh.element_length, hub.mesh.elements - 1, sleeper_spacing
             out = []
             contact = hub.contact_values
             for i, (x0, speed, yc, law, _x_min, _x_max, _label) in enumerate(hub._fast):
                 x = x0 + speed * t
-                e, xi = hub.mesh.element_at(x)
+                s = x / h
+                e = min(max(int(s), 0), last)
+                xi = s - e
                 x2 = xi * xi
                 x3 = x2 * xi
                 n1, n2, n3, n4 = 1.0 - 3.0 * x2 + 2.0 * x3, h * (xi - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3, h * (x3 - x2)
@@ -297,13 +301,16 @@ class DiscreteContactPoint:
         }
 
 
-def wheel_element(mesh: RailMesh, x: float, x_min: float, x_max: float, label: str) -> tuple[int, float]:
-    """(element, xi) of the rail under a wheel at x (m), as ``mesh.element_at``; RuntimeError once the
-    wheel has left its contact path [x_min, x_max] (m, 1 nm of slack)."""
+def wheel_element(x: float, h: float, last: int, x_min: float, x_max: float, label: str) -> tuple[int, float]:
+    """(element, xi in [0, 1]) of the rail under a wheel at x (m), on elements of length h (m) numbered
+    0 .. ``last``; RuntimeError once the wheel has left its contact path [x_min, x_max] (m, 1 nm of
+    slack). Plain floats, no mesh lookups: it runs per wheel in every residual evaluation."""
     if x < x_min - 1e-9 or x > x_max + 1e-9:
         raise RuntimeError(f"wheel {label!r} at x = {x:.3f} m has left its contact path "
                            f"[{x_min:.3f}, {x_max:.3f}] m (raise 'travel')")
-    return mesh.element_at(x)
+    s = x / h
+    e = min(max(int(s), 0), last)
+    return e, s - e
 
 
 def _ode2_index(mbs, node) -> int:

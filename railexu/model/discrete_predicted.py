@@ -179,10 +179,10 @@ class PredictedContactHub(ContactHub):
             q = mbs.systemData.GetODE2Coordinates()
             v = mbs.systemData.GetODE2Coordinates_t()
         a = mbs.systemData.GetODE2Coordinates_tt()
-        h, half = self.mesh.element_length, 0.5 * dt * dt
+        h, last, half = self.mesh.element_length, self.mesh.elements - 1, 0.5 * dt * dt
         phi = self.mesh.shear_parameter  # 0: Euler (Hermite cubics); the Timoshenko element's shapes
         for (x0, speed, yc, _law, x_min, x_max, label), state in zip(self._fast, self.loads):
-            e, xi = wheel_element(self.mesh, x0 + speed * t, x_min, x_max, label)
+            e, xi = wheel_element(x0 + speed * t, h, last, x_min, x_max, label)
             x2 = xi * xi
             x3 = x2 * xi
             shape = (deflection_shapes(xi, h, phi) if phi else

@@ -60,7 +60,7 @@ class RailMesh:
     def element_at(self, x: float) -> tuple[int, float]:
         """(element index, local coordinate xi in [0, 1]) of position x (m)."""
         s = x / self.element_length
-        e = min(max(int(s), 0), self.elements - 1)     # int(s) == floor(s) wherever the clamp lets it through
+        e = min(max(int(np.floor(s)), 0), self.elements - 1)
         return e, s - e
 
 
