@@ -101,13 +101,7 @@ class ContactHub:
         phi = self.mesh.shear_parameter          # 0: Hermite cubics (Euler); Timoshenko element's shapes
         scale, half = 1.0 / (1.0 + phi), 0.5 * phi
         for x0, speed, yc, law, x_min, x_max, label in self._fast:
-            x = x0 + speed * t
-            if x < x_min - 1e-9 or x > x_max + 1e-9:
-                raise RuntimeError(f"wheel {label!r} at x = {x:.3f} m has left its contact path "
-                                   f"[{x_min:.3f}, {x_max:.3f}] m (raise 'travel')")
-            s = x / h
-            e = min(max(int(s), 0), last)
-            xi = s - e
+            e, xi = wheel_element(x0 + speed * t, h, last, x_min, x_max, label)
             x2 = xi * xi
             x3 = x2 * xi
             n3 = -(2.0 * x3 - 3.0 * x2 - phi * xi) * scale
@@ -305,6 +299,18 @@ class DiscreteContactPoint:
             "approach": mbs.AddSensor(SensorUserFunction(sensorUserFunction=approach_sensor,
                                                          storeInternal=True, writeToFile=False)),
         }
+
+
+def wheel_element(x: float, h: float, last: int, x_min: float, x_max: float, label: str) -> tuple[int, float]:
+    """(element, xi in [0, 1]) of the rail under a wheel at x (m), on elements of length h (m) numbered
+    0 .. ``last``; RuntimeError once the wheel has left its contact path [x_min, x_max] (m, 1 nm of
+    slack). Plain floats, no mesh lookups: it runs per wheel in every residual evaluation."""
+    if x < x_min - 1e-9 or x > x_max + 1e-9:
+        raise RuntimeError(f"wheel {label!r} at x = {x:.3f} m has left its contact path "
+                           f"[{x_min:.3f}, {x_max:.3f}] m (raise 'travel')")
+    s = x / h
+    e = min(max(int(s), 0), last)
+    return e, s - e
 
 
 def _ode2_index(mbs, node) -> int:
