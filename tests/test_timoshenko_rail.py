@@ -169,3 +169,26 @@ def test_the_moving_contact_loads_a_timoshenko_rail_through_the_same_shape_funct
     assert np.allclose(rail_part, deflection_shapes(xi, mesh.element_length, mesh.shear_parameter), atol=1e-12)
     dofs, shape = hub._geometry(0.0)
     assert np.allclose(shape[0], rail_part, atol=1e-12)
+
+
+def test_the_wheel_histories_record_the_force_a_timoshenko_rail_is_loaded_with():
+    # what railexu runs store (ContactHub.add_wheel_sensor) must be the force applied to the rail and
+    # the wheel: the approach through the Timoshenko element's own deflection shapes, not the Euler
+    # rail's Hermite cubics (with Phi > 30 the two differ by some 1 % of the force inside an element)
+    from tests.discrete_support import Run
+
+    track = timoshenko(sleepers=40)
+    run = Run(track, [12.037], speed=10.0, duration=2e-3)
+    hub = run.items.contact_points[0].hub
+    histories = hub.add_wheel_sensor(run.mbs, run.items.sleeper_nodes, track.sleeper_spacing)
+    run.mbs.Assemble()
+    run.solve(1e-4)
+    recorded = run.mbs.GetSensorStoredData(histories)[:, 1]          # column 1: wheel 0's contact force, N
+    per_point = run.sensor("contact_force", wheel=0)[:, 1]           # the contact point's own sensor
+    assert run.items.mesh.shear_parameter > 30.0
+    np.testing.assert_allclose(recorded, per_point, rtol=1e-12)
+    # and the force the hub applies at the final state (its generalized force on the wheel's coordinate)
+    ltg = hub.global_indices(run.mbs)
+    q = run.mbs.systemData.GetODE2Coordinates()[ltg]
+    applied = hub.force(run.mbs, run.duration, hub.item, q, np.zeros_like(q))[hub._fast[0][2]]
+    assert recorded[-1] == pytest.approx(applied, rel=1e-12)

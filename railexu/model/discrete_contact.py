@@ -99,15 +99,9 @@ class ContactHub:
         f = np.zeros(self.size)
         local, h, last = self._local_list, self.mesh.element_length, self.mesh.elements - 1
         phi = self.mesh.shear_parameter          # 0: Hermite cubics (Euler); Timoshenko element's shapes
-        scale, half = 1.0 / (1.0 + phi), 0.5 * phi
         for x0, speed, yc, law, x_min, x_max, label in self._fast:
             e, xi = wheel_element(x0 + speed * t, h, last, x_min, x_max, label)
-            x2 = xi * xi
-            x3 = x2 * xi
-            n3 = -(2.0 * x3 - 3.0 * x2 - phi * xi) * scale
-            n1 = 1.0 - n3
-            n2 = h * (x3 - (2.0 + half) * x2 + (1.0 + half) * xi) * scale
-            n4 = h * (x3 - (1.0 - half) * x2 - half * xi) * scale
+            n1, n2, n3, n4 = element_shapes(xi, h, phi)
             a, b = local[e], local[e + 1]
             u = n1 * q[a] + n2 * q[a + 1] + n3 * q[b] + n4 * q[b + 1] - q[yc]
             force = law(u, t)
@@ -172,8 +166,9 @@ class ContactHub:
         """One sensor of every wheel's histories, evaluated once per step for all wheels.
 
         Columns after the time, per wheel i (6 each, from ``1 + 6 i``): contact force (N),
-        approach (m), rail displacement and velocity under the wheel at x_i(t) (m, m/s; the beam's
-        Hermite shape functions of q and q_t), and the sleeper displacement and velocity at x_i(t)
+        approach (m), rail displacement and velocity under the wheel at x_i(t) (m, m/s; the rail
+        element's deflection shapes of q and q_t, the Hermite cubics on an Euler rail: the shapes the
+        contact force is applied through), and the sleeper displacement and velocity at x_i(t)
         (m, m/s; linear between the two sleepers either side of the wheel).
 
         Parameters
@@ -198,6 +193,7 @@ class ContactHub:
             v = mbs.systemData.GetODE2Coordinates_t()
             hub.state_cache = (t, q, v)
             local, h, last, d = hub._local_list, hub.mesh.element_length, hub.mesh.elements - 1, sleeper_spacing
+            phi = hub.mesh.shear_parameter
             out = []
             contact = hub.contact_values
             for i, (x0, speed, yc, law, _x_min, _x_max, _label) in enumerate(hub._fast):
@@ -205,9 +201,12 @@ class ContactHub:
                 s = x / h
                 e = min(max(int(s), 0), last)
                 xi = s - e
-                x2 = xi * xi
-                x3 = x2 * xi
-                n1, n2, n3, n4 = 1.0 - 3.0 * x2 + 2.0 * x3, h * (xi - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3, h * (x3 - x2)
+                if phi == 0.0:  # the Euler rail: Hermite cubics, inline
+                    x2 = xi * xi
+                    x3 = x2 * xi
+                    n1, n2, n3, n4 = 1.0 - 3.0 * x2 + 2.0 * x3, h * (xi - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3, h * (x3 - x2)
+                else:  # a Timoshenko rail: its element's deflection shapes, as the contact force's
+                    n1, n2, n3, n4 = element_shapes(xi, h, phi)
                 a, b = local[e], local[e + 1]
                 i1, i2, i3, i4 = ltg[a], ltg[a + 1], ltg[b], ltg[b + 1]
                 w = n1 * q[i1] + n2 * q[i2] + n3 * q[i3] + n4 * q[i4]
@@ -299,6 +298,18 @@ class DiscreteContactPoint:
             "approach": mbs.AddSensor(SensorUserFunction(sensorUserFunction=approach_sensor,
                                                          storeInternal=True, writeToFile=False)),
         }
+
+
+def element_shapes(xi: float, h: float, phi: float) -> tuple[float, float, float, float]:
+    """The rail element's deflection shapes N_w of (w0, theta0, w1, theta1) at xi in [0, 1] on plain
+    floats (:func:`railexu.model.rail_elements.deflection_shapes` without numpy, for the per-wheel
+    loops): element length h (m), shear parameter phi (0: the Euler rail's Hermite cubics)."""
+    scale, half = 1.0 / (1.0 + phi), 0.5 * phi
+    x2 = xi * xi
+    x3 = x2 * xi
+    n3 = -(2.0 * x3 - 3.0 * x2 - phi * xi) * scale
+    return (1.0 - n3, h * (x3 - (2.0 + half) * x2 + (1.0 + half) * xi) * scale, n3,
+            h * (x3 - (1.0 - half) * x2 - half * xi) * scale)
 
 
 def wheel_element(x: float, h: float, last: int, x_min: float, x_max: float, label: str) -> tuple[int, float]:
