@@ -36,7 +36,7 @@ def save_figure(fig, path: Path | list[Path], dpi: int = DPI, *, check_layout: b
 
 
 def margins_layout(fig, *, left_in: float = 0.8, right_in: float = 0.2, bottom_in: float = 0.5,
-                   top_in: float = 0.3, gap_in: float = 0.4) -> None:
+                   top_in: float = 0.3, gap_in: float = 0.4, column_gap_in: float | None = None) -> None:
     """Place a grid of panels by fixed margins, inches (sized for a tick label of some six
     characters and an axis label at the figures' fonts, a title above each panel): no layout
     computation; :func:`save_figure` with ``check_layout`` checks that nothing is clipped.
@@ -48,14 +48,18 @@ def margins_layout(fig, *, left_in: float = 0.8, right_in: float = 0.2, bottom_i
     left_in, right_in, bottom_in, top_in : float
         Margins of the grid, inches.
     gap_in : float
-        Space between panels, inches (vertically and horizontally).
+        Space between panels, inches (vertically, and horizontally unless ``column_gap_in``).
+    column_gap_in : float, optional
+        Space between columns of panels, inches (room for the right panels' tick labels and
+        axis label); default ``gap_in``.
     """
+    column_gap_in = gap_in if column_gap_in is None else column_gap_in
     width, height = fig.get_size_inches()
     rows, columns = fig.axes[0].get_subplotspec().get_gridspec().get_geometry()
     panel_height = (height - top_in - bottom_in - (rows - 1) * gap_in) / rows
-    panel_width = (width - left_in - right_in - (columns - 1) * gap_in) / columns
+    panel_width = (width - left_in - right_in - (columns - 1) * column_gap_in) / columns
     fig.subplots_adjust(left=left_in / width, right=1.0 - right_in / width, bottom=bottom_in / height,
-                        top=1.0 - top_in / height, hspace=gap_in / panel_height, wspace=gap_in / panel_width)
+                        top=1.0 - top_in / height, hspace=gap_in / panel_height, wspace=column_gap_in / panel_width)
 
 
 def layout_clips(fig) -> bool:
@@ -127,13 +131,14 @@ def envelope_indices(x: np.ndarray, y: np.ndarray, columns: int) -> np.ndarray:
     return np.unique(np.concatenate(picked))
 
 
-def plot_trace(ax, x: np.ndarray, y: np.ndarray, dpi: int = DPI, **style):
+def plot_trace(ax, x: np.ndarray, y: np.ndarray, dpi: int = DPI, width_in: float | None = None, **style):
     """``ax.plot(x, y, **style)`` through :func:`envelope_indices` when the trace has many more
-    samples than the figure has pixel columns (its width at ``dpi``, at least the axes' width):
-    the same picture, every extreme kept, drawn in a fraction of the time. Returns the line."""
+    samples than the axes have pixel columns (``width_in`` at ``dpi``; default the figure's width,
+    at least the axes' width): the same picture, every extreme kept, drawn in a fraction of the
+    time. ``width_in``: the axes' width as it will be saved, inches (at least). Returns the line."""
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
-    columns = int(math.ceil(ax.figure.get_figwidth() * dpi))
+    columns = int(math.ceil((ax.figure.get_figwidth() if width_in is None else width_in) * dpi))
     keep = envelope_indices(x, y, columns)
     (line,) = ax.plot(x[keep], y[keep], **style)
     return line
@@ -232,20 +237,8 @@ def wheel_forces_figure(result, path: Path | list[Path]) -> list[Path]:
 
 
 def bodies_figure(result, path: Path | list[Path]) -> list[Path]:
-    """Vehicle body motions from equilibrium: bounce (mm), pitch (mrad), vertical acceleration
-    (m/s^2), one panel each, every body labelled."""
-    panels = [("bounce", "bounce (mm)", 1e3), ("pitch", "pitch (mrad)", 1e3),
-              ("acceleration", "vertical acceleration (m/s²)", 1.0)]
-    # 8 in: a panel (2.1 in) is taller than its longest label, "vertical acceleration (m/s²)"
-    fig, axes = plt.subplots(len(panels), 1, figsize=(7.0, 8.0), sharex=True, squeeze=False)
-    for ax, (quantity, label, scale) in zip(axes[:, 0], panels):
-        for name, history in result.bodies.items():
-            if f" {quantity}" in name:
-                plot_trace(ax, result.time, history * scale, lw=0.7, label=name)
-        ax.set_ylabel(label)
-        ax.grid(alpha=0.3)
-        if ax.lines:
-            ax.legend(fontsize=6, loc="upper right")
-    axes[-1, 0].set_xlabel("time (s)")
-    margins_layout(fig)
-    return save_figure(fig, path, check_layout=True)
+    """The vehicle bodies' bounce, pitch and vertical acceleration: see
+    :func:`railexu.export.vehicle_bodies.bodies_figure` (imported when first drawn)."""
+    from railexu.export.vehicle_bodies import bodies_figure as draw
+
+    return draw(result, path)
