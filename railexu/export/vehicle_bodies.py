@@ -11,6 +11,7 @@ from pathlib import Path
 import matplotlib
 import numpy as np
 from matplotlib.collections import LineCollection
+from matplotlib.font_manager import FontProperties
 from matplotlib.ticker import MaxNLocator
 
 from railexu.export.figures import DPI, margins_layout, plot_trace, plt, save_figure
@@ -82,20 +83,31 @@ def vehicle_colours(count: int) -> list:
 
 def _fitted_key(fig, renderer, handles, labels, width_px: float, **options):
     """A figure legend of ``handles`` in as many columns as fit in ``width_px``, its rows as full
-    as they can be, measured on ``renderer``: (legend, its height, px)."""
+    as they can be, measured on ``renderer``: (legend, its height, px). The columns are first
+    chosen from the labels' widths (a legend's own packing: column after column, each a handle,
+    a pad and its widest label, spaces between), so that one legend is mostly the only one made."""
+    fontsize, handle, pad, spacing, border = 7.0, 2.6, 0.8, 1.2, 0.4  # pt; the rest in font sizes
+    em = fontsize / 72.0 * fig.dpi
+    font = FontProperties(size=fontsize)
+    text_px = [renderer.get_text_width_height_descent(label, font, ismath=False)[0] for label in labels]
+
+    def packed_px(columns: int) -> float:
+        rows = math.ceil(len(labels) / columns)
+        widest = [max(text_px[c * rows:(c + 1) * rows], default=0.0) for c in range(columns)]
+        return sum(widest) + columns * (handle + pad) * em + (columns - 1) * spacing * em + 2 * border * em
+
     columns = len(labels)
+    while columns > 1 and packed_px(columns) > width_px:
+        columns -= 1
     while True:
-        key = fig.legend(handles, labels, ncols=columns, fontsize=7, title_fontsize=8, handlelength=2.6,
-                         columnspacing=1.2, borderaxespad=0.0, **options)
+        columns = math.ceil(len(labels) / math.ceil(len(labels) / columns))  # rows as full as they can be
+        key = fig.legend(handles, labels, ncols=columns, fontsize=fontsize, title_fontsize=8, handlelength=handle,
+                         handletextpad=pad, columnspacing=spacing, borderpad=border, borderaxespad=0.0, **options)
         box = key.get_window_extent(renderer)
         if box.width <= width_px or columns == 1:
-            balanced = math.ceil(len(labels) / math.ceil(len(labels) / columns))
-            if balanced == columns:
-                return key, box.height
-            columns = balanced
-        else:
-            columns = max(1, min(columns - 1, int(columns * width_px / box.width)))
+            return key, box.height
         key.remove()
+        columns -= 1
 
 
 def _in_finer_unit_if_small(ax, units) -> str:
