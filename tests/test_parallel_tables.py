@@ -57,6 +57,18 @@ def test_small_tables_stay_in_this_process_and_the_jobs_variable_is_checked(tmp_
         table_jobs(tables_in(tmp_path))
 
 
+def test_a_one_wheel_runs_two_figures_are_drawn_beside_its_history_but_the_history_alone_is_not(monkeypatch):
+    # 1 s of one wheel stored at 20 kHz: time_history.csv of some 200,000 numbers, and its contact
+    # force and force spectrum figures (0.15-0.2 s each: two processes take 0.35 s off 0.48 s)
+    from railexu import processes
+    from railexu.export.parallel_tables import FIGURE_WEIGHT, _jobs_for
+
+    monkeypatch.delenv("RAILEXU_JOBS", raising=False)
+    monkeypatch.setattr(processes, "processors", lambda: 2)
+    assert _jobs_for([200_000, FIGURE_WEIGHT, FIGURE_WEIGHT], None) == 2
+    assert _jobs_for([200_000], None) == 1  # [output] figures = false: forking would cost more
+
+
 def _jobs_asked_for_two(folder):
     os.environ["RAILEXU_JOBS"] = "2"
     return table_jobs(tables_in(Path(folder)))

@@ -106,11 +106,11 @@ def time_in_process(data: dict) -> dict[str, float]:
         for name, function in originals.items():
             setattr(run_module, name, timed(function))
         try:
-            serial, size = write("1")
+            serial, size = write(outcome, "1")
         finally:
             for name, function in originals.items():
                 setattr(run_module, name, function)
-        written, _ = write(None)
+        written, _ = write(outcome, None)
         row = {"solver": solver, "histories": serial - spent["figures"], "figures": spent["figures"],
                "written": written, "bytes": size}
         best = row if attempt == 0 else {k: min(best[k], row[k]) for k in row}

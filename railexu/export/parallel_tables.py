@@ -37,8 +37,10 @@ from railexu import interrupts
 from railexu.processes import worker_count
 from railexu.export.tables import write_csv
 
-#: Below this many numbers (about 0.7 s of formatting) the tables are written by this process alone.
-PARALLEL_MIN_NUMBERS = 2_000_000
+#: Below this much work, in numbers (about 0.17 s of formatting, or a figure and a half), the tables
+#: and tasks are written by this process alone: a forked worker costs some 20-35 ms to start and to
+#: end, so from two figures on (a one-wheel run's contact force and its spectrum) sharing them pays.
+PARALLEL_MIN_NUMBERS = 500_000
 
 #: A table to write: its path, column names and equal-length columns.
 Table = tuple[Path, Sequence[str], Sequence[np.ndarray]]
