@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from importlib import metadata
@@ -118,3 +119,16 @@ def test_storing_histories_does_not_import_scipy_signal():
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == "False"
+
+
+def test_a_run_without_a_receiver_or_a_track_fit_does_not_import_scipy_signal(tmp_path):
+    # scipy.signal (with scipy.stats, which it imports) takes some 0.7 s to import, more than the
+    # solve of 1 s of one wheel: only the receiver (its differentiator, running RMS and resampling)
+    # and the 2-DOF fit use it, and they import it where they do
+    argv = ["run", str(harmonic_scenario_path()), "--set", "solver.duration=0.01", "--out", str(tmp_path / "out")]
+    code = (f"import sys\nfrom railexu.cli import main\nstatus = main({argv!r})\n"
+            "print(status, 'scipy.signal' in sys.modules, 'scipy.stats' in sys.modules)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,
+                          env={**os.environ, "MPLBACKEND": "Agg"})
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip().splitlines()[-1] == "0 False False"

@@ -50,7 +50,6 @@ from fractions import Fraction
 from typing import Any
 
 import numpy as np
-from scipy.signal import resample_poly
 from scipy.sparse import csr_matrix
 
 from railexu.track.kernel import CrossImpulseResponse, HystereticLine, interpolation_stencil
@@ -113,6 +112,8 @@ def resample(signal: np.ndarray, step_in: float, step_out: float, n_out: int) ->
     ndarray
         The resampled signal, ``signal.shape[:-1] + (n_out,)``.
     """
+    from scipy.signal import resample_poly  # here, not at the top: scipy.signal takes 0.7 s to import
+
     ratio = _ratio(step_in, step_out)
     up, down = ratio.numerator, ratio.denominator
     out = signal if up == down else resample_poly(signal, up, down, axis=-1, padtype="line")

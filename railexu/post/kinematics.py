@@ -27,7 +27,6 @@ from functools import lru_cache
 
 import numpy as np
 from scipy.integrate import cumulative_simpson
-from scipy.signal import remez
 
 #: Length of the FIR differentiator (odd: antisymmetric type III, centred, no delay).
 DIFFERENTIATOR_TAPS = 41
@@ -39,6 +38,8 @@ DIFFERENTIATOR_BAND = 0.4
 @lru_cache(maxsize=4)
 def _differentiator(taps: int) -> np.ndarray:
     """Coefficients of the derivative per sample (gain 2*pi*f/f_s) over [0, 0.4] f_s."""
+    from scipy.signal import remez  # here, not at the top: scipy.signal takes 0.7 s to import
+
     return 2.0 * np.pi * remez(taps, [0.0, DIFFERENTIATOR_BAND], [1.0], type="differentiator", fs=1.0)
 
 

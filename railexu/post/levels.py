@@ -38,7 +38,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import lfilter
 
 from railexu.defaults import defaults
 
@@ -183,6 +182,8 @@ def running_rms(time_s: np.ndarray, values: np.ndarray, time_constant_s: float,
         # cumulative sums lose a few ulps of the total; clip the rounding below zero
         value = np.sqrt(np.maximum(mean_square, 0.0, where=~np.isnan(mean_square), out=mean_square))
     elif averaging == "exponential":
+        from scipy.signal import lfilter  # here, not at the top: scipy.signal takes 0.7 s to import
+
         a = math.exp(-step / time_constant_s)
         value = np.sqrt(np.maximum(lfilter([1.0 - a], [1.0, -a], x2), 0.0))
     else:

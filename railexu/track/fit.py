@@ -54,7 +54,6 @@ from typing import Any
 
 import numpy as np
 from scipy.optimize import minimize, minimize_scalar
-from scipy.signal import find_peaks
 
 from railexu.defaults import defaults
 from railexu.errors import ScenarioError
@@ -170,6 +169,8 @@ def receptance_extrema(track: ContinuousTrack, band: tuple[float, float], *, poi
     ValueError
         If the band holds no peak.
     """
+    from scipy.signal import find_peaks  # here, not at the top: scipy.signal takes 0.7 s to import
+
     f = np.geomspace(band[0], band[1], points)
     level = np.log(np.abs(receptance(track, f, transition_frequency=transition_frequency)))
     index, props = find_peaks(level, prominence=0.0)
