@@ -191,8 +191,8 @@ def band_levels_plot(ax, centres_Hz: np.ndarray, levels_dB: np.ndarray, floor_dB
 def octave_ticks(ax, low_Hz: float, high_Hz: float) -> None:
     """Label a logarithmic frequency axis spanning ``low_Hz`` .. ``high_Hz`` at the octave bands'
     nominal centres (IEC 61260-1: 1, 2, 4, 8, 16, 31.5, 63, 125, ... Hz; "1k" for 1000 Hz), no minor
-    ticks: the labels a band spectrum is read by, and a tenth of the ticks matplotlib's log axis
-    makes (most of a spectrum figure's drawing time)."""
+    ticks: the labels a band spectrum is read by (also used for the receptances), and a tenth of
+    the ticks matplotlib's log axis makes (most of a spectrum figure's drawing time)."""
     from matplotlib.ticker import FixedFormatter, FixedLocator, NullLocator
 
     low_n, high_n = (10.0 * math.log10(f / 1000.0) for f in (low_Hz, high_Hz))  # band numbers, 0 at 1 kHz
