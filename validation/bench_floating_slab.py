@@ -28,6 +28,9 @@ from railexu.track.slab import FloatingSlab
 from validation.discrete_bench_setup import SPEED, STEP, TRACK, add_sprung_wheel, solver_settings
 
 FORCE = 80e3 + 907.0 * 9.81     # N
+#: The reference: the benchmarks' track at 6 Euler elements a span (the default is now 4), as the
+#: README's numbers (1355 DOFs) were measured.
+EULER = dataclasses.replace(TRACK, elements_per_span=6)
 TIMOSHENKO = dataclasses.replace(TRACK, beam="timoshenko", rail_shear_stiffness=0.4 * 81e9 * 76.7e-4,
                                  rail_rotary_inertia=7850.0 * 3.055e-5, elements_per_span=12)
 SLAB = FloatingSlab(slab_bending_stiffness=36e9 * 1.5 * 0.35**3 / 12, slab_mass_per_length=2500 * 1.5 * 0.35,
@@ -60,9 +63,9 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=2000)
     steps = parser.parse_args().steps
     reference = None
-    for label, track, slab in [("ballasted, Euler rail (6/span)", TRACK, None),
+    for label, track, slab in [("ballasted, Euler rail (6/span)", EULER, None),
                                ("ballasted, Timoshenko rail (12/span)", TIMOSHENKO, None),
-                               ("floating slab, Euler rail", TRACK, SLAB)]:
+                               ("floating slab, Euler rail (6/span)", EULER, SLAB)]:
         dofs, per_step = run(track, slab, steps)
         reference = reference or per_step
         print(f"{label:40s}: {dofs:5d} DOFs, {1e3 * per_step:.3f} ms a step, {per_step / reference:.2f} x the ballasted")
