@@ -150,7 +150,14 @@ def _format_block(table: np.ndarray) -> bytes:
     separator[:, -1] = ord("\n")
     chars[slot(_SLOTS - 1)] = separator.ravel()
     shown[slot(_SLOTS - 1)] = True
-    for i in np.flatnonzero(slow):  # zeros, inf, nan, extreme magnitudes, near-ties: Python's own text
+    for text, where in ((b"nan", np.isnan(x)), (b"inf", x == np.inf), (b"-inf", x == -np.inf)):
+        rows_of = np.flatnonzero(where)  # as Python writes them (a nan's sign is not shown), at once:
+        if rows_of.size:                 # a running RMS is nan for its first whole time constant
+            chars[rows_of, :len(text)] = np.frombuffer(text, dtype=np.uint8)
+            shown[rows_of, :-1] = False
+            shown[rows_of, :len(text)] = True
+    slow &= np.isfinite(x)
+    for i in np.flatnonzero(slow):  # zeros, extreme magnitudes, near-ties: Python's own text
         text = np.frombuffer(("%.10g" % x[i]).encode(), dtype=np.uint8)
         chars[i, :text.size] = text
         shown[i, :-1] = False

@@ -69,6 +69,12 @@ def write_receiver_motion(measures, path: Path) -> Path:
     """receiver_motion.csv over the settled run: time_s, displacement_m (from the first sample),
     velocity_m_s, acceleration_m_s2 and the running RMS values (1 s linear, 0.125 s exponential
     'fast') of velocity and acceleration (``nan`` before a whole 1 s has passed)."""
+    return write_csv(*receiver_motion_table(measures, path))
+
+
+def receiver_motion_table(measures, path: Path) -> tuple[Path, list[str], list[np.ndarray]]:
+    """(path, columns, data) of :func:`write_receiver_motion`, for a writer of many tables
+    (:func:`railexu.export.parallel_tables.write_tables`)."""
     settled = measures.settled
     columns = ["time_s", "displacement_m", "velocity_m_s", "acceleration_m_s2"]
     data = [settled.time_s, *settled.values]
@@ -78,7 +84,7 @@ def write_receiver_motion(measures, path: Path) -> Path:
             tag = f"{series.time_constant_s:g}s" if series.time_constant_s >= 1 else f"{series.time_constant_s * 1e3:g}ms"
             columns.append(f"running_rms_{key}_{tag}_{label}_{unit}")
             data.append(series.rms)
-    return write_csv(path, columns, data)
+    return path, columns, data
 
 
 def write_receiver_psd(measures, path: Path, max_frequency_Hz: float) -> Path:

@@ -12,10 +12,10 @@ from railexu.export.folder import atomic_folder
 from railexu.export.force_spectra import force_spectrum_figure, write_force_psd, write_force_spectrum
 from railexu.export.histories import StoredRate, history_stem, history_tables, stored_rate, stored_view
 from railexu.export.metadata import run_metadata, versions
-from railexu.export.parallel_tables import FIGURE_WEIGHT, write_tables
-from railexu.export.receiver import (receiver_motion_figure, receiver_spectrum_figure, receiver_velocity_figure,
-                                     receiver_velocity_table, track_receiver_table, write_ground_force_spectrum,
-                                     write_insertion_loss, write_receiver_motion, write_receiver_psd,
+from railexu.export.parallel_tables import FIGURE_WEIGHT, table_numbers, write_tables
+from railexu.export.receiver import (receiver_motion_figure, receiver_motion_table, receiver_spectrum_figure,
+                                     receiver_velocity_figure, receiver_velocity_table, track_receiver_table,
+                                     write_ground_force_spectrum, write_insertion_loss, write_receiver_psd,
                                      write_receiver_spectrum)
 from railexu.export.tables import bodies_table, write_csv, write_summary_json
 from railexu.export.units import with_units
@@ -241,7 +241,9 @@ def _analysis_files(analysis, model: str, folder: Path, draw: bool = True,
         paths.append(write_receiver_spectrum((velocity.centre_Hz, velocity.level_dB),
                                              folder / "receiver_spectrum.csv", acceleration.level_dB))
         paths.append(write_receiver_psd(receiver, folder / "receiver_psd.csv", top))
-        paths.append(write_receiver_motion(receiver, folder / "receiver_motion.csv"))
+        motion = receiver_motion_table(receiver, folder / "receiver_motion.csv")  # full rate: a large table
+        tasks.write(write_csv, *motion, weight=table_numbers(motion))
+        paths.append(motion[0])
         if not draw:
             return paths
         paths += tasks.draw(receiver_spectrum_figure, {model: receiver.spectra}, folder / "receiver_spectrum.png")
