@@ -49,3 +49,17 @@ def test_the_array_formatter_is_pythons_percent_10g_for_numbers_of_every_kind():
     for values in kinds + [np.resize(special, 4 * special.size)]:
         table = values.reshape(-1, 4)
         assert format_rows(table) == python_text(table)
+
+
+def test_columns_of_nan_and_inf_over_many_blocks_are_python_s_text():
+    # a running RMS is nan for its whole first time constant: whole columns of nan (and, rarely,
+    # inf) are written at once, not one number at a time, and must still be Python's text
+    from railexu.export.csv_text import format_rows
+
+    rng = np.random.default_rng(5)
+    table = rng.normal(size=(40_000, 5))
+    table[:, 1] = np.nan
+    table[::3, 2] = np.inf
+    table[1::3, 2] = -np.inf
+    table[::5, 3] = -np.nan
+    assert format_rows(table) == python_text(table)
