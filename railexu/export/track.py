@@ -38,7 +38,7 @@ def _receptance_figure(path: Path, frequency: np.ndarray, continuous: np.ndarray
     ax_ph.set_ylabel("phase (deg)")
     ax_ph.set_ylim(-185.0, 5.0)
     ax_ph.grid(alpha=0.3, which="both")
-    for ax in (ax_mag, ax_ph):  # octave labels, no minor frequency ticks: 0.72 -> 0.35 s a figure
+    for ax in (ax_mag, ax_ph):  # octave labels, no minor frequency ticks: 0.72 -> 0.32 s a figure
         octave_ticks(ax, float(frequency[0]), float(frequency[-1]))
     fig.suptitle(f"rail point receptance; 2-DOF fit error {fit.rms_db_error:.2f} dB RMS, "
                  f"{fit.max_db_error:.2f} dB max ({fit.band[0]:g}-{fit.band[1]:g} Hz)", fontsize=10)
